@@ -1,0 +1,141 @@
+"""The one adapter shape every FMU of this project shares.
+
+A block (model code) has this protocol, and knows nothing of FMI:
+
+- ``Block.from_parameters(signals) -> block``: validate parameters, build the model;
+  raises `components.errors.ConfigurationError` naming the parameter.
+- ``block.outputs(signals) -> dict``: outputs at the current state with the
+  current inputs (initialization mode; and, for a block with direct
+  feedthrough, whenever an input changed).
+- ``block.step(signals, t, dt) -> dict``: advance from ``t`` to ``t + dt`` with
+  the inputs held; return the outputs at ``t + dt``.
+- ``block.get_state() -> dict`` and ``block.set_state(dict)``: the whole internal
+  state as JSON-serialisable data (FMU get/set/serialize state).
+
+Error mapping (pythonfmu 0.7.0 gives an adapter exactly two non-OK statuses):
+
+- in ``do_step`` a `ModelError` is logged at error level, then the step returns
+  False: the caller sees **fmi2Discard**, pythonfmu sets fmi2Terminated and
+  lastSuccessfulTime to the start of the step. This is what the issues call
+  "fmi2Error": a non-OK status with a log message naming the culprit.
+- a parameter refused at initialization is logged at error level, then raised:
+  the caller sees **fmi2Fatal** from fmi2ExitInitializationMode (or from the
+  fmi2GetXXX that first evaluates the block in initialization mode). pythonfmu
+  has no other way to fail that call; the instance can still be terminated
+  and freed, and the host process carries on.
+"""
+from pythonfmu import Boolean, Fmi2Causality as Causality, Fmi2Slave, Fmi2Variability as Variability, Integer, Real, String
+from pythonfmu.enums import Fmi2Status
+
+from components import errors
+
+_VARIABLE = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
+_CAST = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
+
+
+class BlockSlave(Fmi2Slave):
+    """Base adapter: registers `PORTS`, builds `BLOCK`, delegates, maps errors to FMI status.
+
+    Subclasses set ``PORTS`` (a tuple of ``(causality, variability, ports)``),
+    ``BLOCK`` (the model class) and ``FEEDTHROUGH`` (True when outputs depend
+    directly on inputs while stepping).
+    """
+    PORTS = ()
+    BLOCK = None
+    FEEDTHROUGH = False
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.signals = {}
+        self.block = None
+        self._stale = True          # outputs must be recomputed before they are read
+        self._rebuild = True        # a parameter changed: the block must be built again
+        self._initialized = False
+        self._declare_ports()
+
+    # ------------------------------------------------------------------ registration
+    def _declare_ports(self):
+        for causality, variability, ports in self.PORTS:
+            for port in ports:
+                self.signals[port.name] = port.start
+                if causality == Causality.output:
+                    getter = lambda n=port.name: self._read_output(n)  # noqa: E731  (n binds now)
+                else:
+                    getter = lambda n=port.name: self.signals[n]  # noqa: E731
+                setter = None
+                if causality != Causality.output:
+                    setter = lambda value, n=port.name, c=causality, cast=_CAST[port.kind]: self._write(n, cast(value), c)  # noqa: E731
+                var_variability = variability
+                if var_variability is None and port.kind != "Real":
+                    var_variability = Variability.discrete
+                self.register_variable(_VARIABLE[port.kind](
+                    port.name, causality=causality, variability=var_variability, description=port.description,
+                    getter=getter, setter=setter), nested=False)
+
+    def _write(self, name, value, causality):
+        self.signals[name] = value
+        if causality == Causality.parameter:
+            self._rebuild = True
+            self._stale = True
+        elif self.FEEDTHROUGH or not self._initialized:
+            self._stale = True
+
+    def _read_output(self, name):
+        if self._stale:
+            self._refresh()
+        return self.signals[name]
+
+    # ------------------------------------------------------------------ evaluation
+    def _refresh(self):
+        """Recompute outputs at the current state and inputs (initialization, feedthrough)."""
+        if self._rebuild:
+            self._build()
+        try:
+            self.signals.update(self.block.outputs(self.signals))
+        except errors.ModelError as err:
+            self._fail(err)
+        self._stale = False
+
+    def _build(self):
+        try:
+            self.block = self.BLOCK.from_parameters(self.signals)
+        except errors.ModelError as err:
+            self._fail(err)
+        self._rebuild = False
+
+    def _fail(self, err):
+        """Log, then raise: pythonfmu reports fmi2Fatal for this call (see module docstring)."""
+        self.log(f"{type(err).__name__}: {err}", Fmi2Status.error)
+        raise err
+
+    # ------------------------------------------------------------------ FMI calls
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self.start_time = start_time
+
+    def exit_initialization_mode(self):
+        if self._stale or self._rebuild:
+            self._refresh()
+        self._initialized = True
+
+    def do_step(self, current_time, step_size):
+        try:
+            self.signals.update(self.block.step(self.signals, current_time, step_size))
+        except errors.ModelError as err:  # expected fault: log it, then fmi2Discard (pythonfmu) and terminate
+            self.log(f"{type(err).__name__} at t = {current_time:.9g} s: {err}", Fmi2Status.error)
+            return False
+        self._stale = False
+        return True
+
+    def _get_fmu_state(self):
+        return {"signals": dict(self.signals), "initialized": self._initialized,
+                "block": None if self.block is None else self.block.get_state()}
+
+    def _set_fmu_state(self, state):
+        self.signals.update(state["signals"])
+        self._initialized = state["initialized"]
+        if state["block"] is not None:
+            if self.block is None or self._rebuild:
+                self._build()
+            self.block.set_state(state["block"])
+        self._stale = False
+

@@ -1,0 +1,199 @@
+"""INTERFACES.md as code: every port of every FMU, with unit, meaning and start value.
+
+An FMU adapter declares its ports from these tables, and `build.py` reads the
+same tables to write units, output dependencies and `InitialUnknowns` into each
+modelDescription.xml. Names, frames and units follow ../shared/INTERFACES.md.
+
+Joint ports exist for `MAX_LINKS` joints per arm, because an FMU's variables
+are fixed when it is built while the number of links N is a parameter: joints
+beyond N are absent from the dynamics (their outputs stay 0, their torques are
+ignored with a warning if non-zero).
+"""
+from dataclasses import dataclass
+from math import pi
+
+MAX_LINKS = 6
+ARMS = (1, 2)
+
+
+@dataclass(frozen=True)
+class Port:
+    """One FMI variable: name, unit, description and start value.
+
+    kind : 'Real', 'Integer', 'Boolean' or 'String'.
+    depends_on : for outputs, the inputs the output depends on directly while
+        stepping (direct feedthrough); () means none. `None` for non-outputs.
+    init_depends_on : for outputs, the inputs it depends on in initialization
+        mode (build.py adds every parameter); defaults to `depends_on`.
+    """
+    name: str
+    unit: str | None
+    description: str
+    start: object = 0.0
+    kind: str = "Real"
+    depends_on: tuple | None = None
+    init_depends_on: tuple | None = None
+
+
+def _out(name, unit, description, depends_on=(), init_depends_on=None, kind="Real", start=0.0):
+    return Port(name, unit, description, start, kind, tuple(depends_on),
+                None if init_depends_on is None else tuple(init_depends_on))
+
+
+# ----------------------------------------------------------------------------- plant
+def plant_inputs():
+    ports = [Port(f"arm{a}.tau{k}", "N.m", f"joint torque of arm {a}, joint {k} (ignored beyond n_links)")
+             for a in ARMS for k in range(1, MAX_LINKS + 1)]
+    ports += [
+        Port("base.fx", "N", "control force on the base centroid along the base body x axis (Wang's f_c); 0 = free-floating"),
+        Port("base.fy", "N", "control force on the base centroid along the base body y axis"),
+        Port("base.tau", "N.m", "control torque on the base (Wang's tau_c)"),
+        Port("grasp", None, "true: close the grippers (engage once both end-effectors are within capture tolerance); false: release",
+             start=False, kind="Boolean"),
+    ]
+    return tuple(ports)
+
+
+def _pose_twist(prefix, what):
+    return [(f"{prefix}.x", "m", f"{what} x position in I"), (f"{prefix}.y", "m", f"{what} y position in I"),
+            (f"{prefix}.theta", "rad", f"{what} attitude in I"),
+            (f"{prefix}.vx", "m/s", f"{what} x velocity in I"), (f"{prefix}.vy", "m/s", f"{what} y velocity in I"),
+            (f"{prefix}.omega", "rad/s", f"{what} angular rate")]
+
+
+def plant_outputs():
+    """Plant outputs: all are states or functions of the state and the held inputs.
+
+    While stepping none has direct feedthrough (outputs are the values at the end
+    of the step, computed with the inputs held over it: a sensor sampled before
+    the actuators change). In initialization mode the wrenches and accelerations
+    depend on the inputs set there, so that a user can read the constrained
+    dynamics at a hand-made state and torque.
+    """
+    actuation = tuple(p.name for p in plant_inputs())
+    rows = _pose_twist("base", "base centroid")
+    for a in ARMS:
+        rows += [(f"arm{a}.q{k}", "rad", f"joint angle of arm {a}, joint {k} (relative to the previous link; q1 against the base)")
+                 for k in range(1, MAX_LINKS + 1)]
+        rows += [(f"arm{a}.qd{k}", "rad/s", f"joint rate of arm {a}, joint {k}") for k in range(1, MAX_LINKS + 1)]
+    for a in ARMS:
+        rows += _pose_twist(f"ee{a}", f"end-effector {a} (tip of the last link)")
+    rows += _pose_twist("object", "object centroid")
+    ports = [_out(n, u, d) for n, u, d in rows]
+    accel = [("object.ax", "m/s2", "object centroid x acceleration in I (held inputs)"),
+             ("object.ay", "m/s2", "object centroid y acceleration in I (held inputs)"),
+             ("object.alpha", "rad/s2", "object angular acceleration (held inputs)")]
+    ports += [_out(n, u, d, init_depends_on=actuation) for n, u, d in accel]
+    for a in ARMS:
+        ports += [_out(f"wrench{a}.fx", "N", f"x force that end-effector {a} applies to the object, in I; 0 when not grasped",
+                       init_depends_on=actuation),
+                  _out(f"wrench{a}.fy", "N", f"y force that end-effector {a} applies to the object, in I",
+                       init_depends_on=actuation),
+                  _out(f"wrench{a}.mz", "N.m", f"moment that end-effector {a} applies to the object, about its grip point",
+                       init_depends_on=actuation)]
+    ports += [
+        _out("grasped", None, "both grasps engaged (closed kinematic chain)", init_depends_on=("grasp",), kind="Boolean",
+             start=False),
+        _out("momentum.px", "N.s", "total linear momentum of robot and object, x, in I"),
+        _out("momentum.py", "N.s", "total linear momentum of robot and object, y, in I"),
+        _out("momentum.L", "N.m.s", "total angular momentum about the origin of I"),
+        _out("energy.kinetic", "J", "total kinetic energy"),
+        _out("constraint.residual", "m", "largest violation of the grasp constraints (angles times 1 m); 0 when not grasped"),
+    ]
+    return tuple(ports)
+
+
+ZHAO_LINKS = ((15.0, 0.3), (10.0, 0.2), (5.0, 0.1))  # (mass kg, inertia kg m2) of links 1..3, Zhao et al. sec. 4
+SPARE_LINK = (1.0, 0.02)                            # links 4..6: unused with the default n_links = 3
+# Initial joint angles selecting the elbow-out IK branch for Zhao's closed chain (solved exactly at start).
+ZHAO_Q0 = {1: (5 * pi / 6, -2 * pi / 3, -pi / 6), 2: (pi / 6, 2 * pi / 3, pi / 6)}
+
+
+def plant_parameters():
+    """Parameters; defaults reproduce the simulation of Zhao et al. (sec. 4)."""
+    p = [Port("n_links", None, "number N of revolute joints per arm (1..6)", 3, "Integer"),
+         Port("base.mass", "kg", "base mass m0", 100.0), Port("base.inertia", "kg.m2", "base inertia I0 about its centroid", 200.0),
+         Port("base.width", "m", "base rectangle extent along the body x axis (geometry only)", 3.0),
+         Port("base.height", "m", "base rectangle extent along the body y axis (geometry only)", 1.0),
+         Port("base.rect.cx", "m", "rectangle centre relative to the base centroid, body x (geometry only)", 0.0),
+         Port("base.rect.cy", "m", "rectangle centre relative to the base centroid, body y (geometry only)", 0.0)]
+    for a, x in zip(ARMS, (-1.5, 1.5)):
+        p += [Port(f"base.mount{a}.x", "m", f"shoulder of arm {a}, body x from the base centroid", x),
+              Port(f"base.mount{a}.y", "m", f"shoulder of arm {a}, body y from the base centroid", 0.0)]
+    for a in ARMS:
+        for k in range(1, MAX_LINKS + 1):
+            mass, inertia = ZHAO_LINKS[k - 1] if k <= 3 else SPARE_LINK
+            length = 1.0 if k <= 3 else 0.5
+            p += [Port(f"arm{a}.link{k}.length", "m", f"length of link {k} of arm {a} (joint to next joint)", length),
+                  Port(f"arm{a}.link{k}.mass", "kg", f"mass of link {k} of arm {a}", mass),
+                  Port(f"arm{a}.link{k}.com", "m", f"distance from joint {k} to the centroid of link {k}, along the link", length / 2),
+                  Port(f"arm{a}.link{k}.inertia", "kg.m2", f"inertia of link {k} of arm {a} about its centroid", inertia)]
+    p += [Port("object.mass", "kg", "object mass m_c", 10.0),
+          Port("object.inertia", "kg.m2", "object inertia I_c about its centroid", 15.0),
+          Port("object.outline", None, "convex outline in the object frame: 'x1,y1;x2,y2;...' (m)",
+               "-0.5,-0.1;0.5,-0.1;0.5,0.1;-0.5,0.1", "String")]
+    for a, (x, th) in zip(ARMS, ((-0.5, 0.0), (0.5, pi))):
+        p += [Port(f"object.grip{a}.x", "m", f"grip point {a}, object frame x", x),
+              Port(f"object.grip{a}.y", "m", f"grip point {a}, object frame y", 0.0),
+              Port(f"object.grip{a}.theta", "rad", f"attitude of end-effector {a} when gripping, in the object frame", th)]
+    p += [Port("object.approach", "rad", "direction of approach for gripping (Wang's n_O), angle in the object frame", pi / 2),
+          Port("capture.position", "m", "capture tolerance on each end-effector's distance to its grip point", 0.01),
+          Port("capture.angle", "rad", "capture tolerance on each end-effector's attitude error", 0.02),
+          Port("capture.speed", "m/s", "capture tolerance on each end-effector's speed relative to its grip point", 0.05),
+          Port("capture.rate", "rad/s", "capture tolerance on each end-effector's angular rate relative to the object", 0.05)]
+    p += initial_state_parameters()
+    p += [Port("integrator.method", None, "scipy.integrate method: 'DOP853', 'RK45' or 'Radau'", "DOP853", "String"),
+          Port("integrator.rtol", None, "relative tolerance of the integrator", 1e-10),
+          Port("integrator.atol", None, "absolute tolerance of the integrator (SI units of each state)", 1e-12)]
+    return tuple(p)
+
+
+def initial_state_parameters():
+    p = []
+    for n, u, d, v in (("base.x0", "m", "initial base x", 1.5), ("base.y0", "m", "initial base y", 0.0),
+                       ("base.theta0", "rad", "initial base attitude", 0.0)):
+        p.append(Port(n, u, d, v))
+    p += [Port("base.vx0", "m/s", "initial base x velocity in I"), Port("base.vy0", "m/s", "initial base y velocity in I"),
+          Port("base.omega0", "rad/s", "initial base angular rate")]
+    for a in ARMS:
+        for k in range(1, MAX_LINKS + 1):
+            q0 = ZHAO_Q0[a][k - 1] if k <= 3 else 0.0
+            p += [Port(f"arm{a}.q{k}_0", "rad", f"initial angle of arm {a}, joint {k} (IK initial guess when solve_ik0)", q0),
+                  Port(f"arm{a}.qd{k}_0", "rad/s", f"initial rate of arm {a}, joint {k}")]
+    p += [Port("object.x0", "m", "initial object x", 1.5), Port("object.y0", "m", "initial object y", 1.0),
+          Port("object.theta0", "rad", "initial object attitude", 0.0),
+          Port("object.vx0", "m/s", "initial object x velocity in I"), Port("object.vy0", "m/s", "initial object y velocity in I"),
+          Port("object.omega0", "rad/s", "initial object angular rate"),
+          Port("grasped0", None, "start with the grasp engaged (closed chain); the state must satisfy it within capture tolerance",
+               True, "Boolean"),
+          Port("solve_ik0", None, "with grasped0: find the joint angles by inverse kinematics (q_0 pick the branch) "
+               "and make the velocities consistent, keeping the base and object as given", True, "Boolean")]
+    return p
+
+
+# ----------------------------------------------------------------------------- desired motion
+def desired_motion():
+    """Desired object motion `xd.*` (from a trajectory FMU or the supervisor)."""
+    return (Port("xd.x", "m", "desired object x in I"), Port("xd.y", "m", "desired object y in I"),
+            Port("xd.theta", "rad", "desired object attitude"),
+            Port("xd.vx", "m/s", "desired object x velocity"), Port("xd.vy", "m/s", "desired object y velocity"),
+            Port("xd.omega", "rad/s", "desired object angular rate"),
+            Port("xd.ax", "m/s2", "desired object x acceleration"), Port("xd.ay", "m/s2", "desired object y acceleration"),
+            Port("xd.alpha", "rad/s2", "desired object angular acceleration"))
+
+
+def as_outputs(ports, depends_on=()):
+    """The same ports as outputs with the given direct feedthrough."""
+    return tuple(Port(p.name, p.unit, p.description, p.start, p.kind, tuple(depends_on), None) for p in ports)
+
+
+def as_inputs(ports):
+    return tuple(Port(p.name, p.unit, p.description, p.start, p.kind) for p in ports)
+
+
+def plant_port(name):
+    """The plant's port of that name (controllers read plant outputs under the same names)."""
+    for p in plant_outputs() + plant_inputs():
+        if p.name == name:
+            return p
+    raise KeyError(name)
