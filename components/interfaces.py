@@ -48,8 +48,8 @@ def plant_inputs():
         Port("base.fx", "N", "control force on the base centroid along the base body x axis (Wang's f_c); 0 = free-floating"),
         Port("base.fy", "N", "control force on the base centroid along the base body y axis"),
         Port("base.tau", "N.m", "control torque on the base (Wang's tau_c)"),
-        Port("grasp", None, "true: close the grippers (engage once both end-effectors are within capture tolerance); false: release",
-             start=False, kind="Boolean"),
+        Port("grasp", None, "true: close the grippers (engage once both end-effectors are within capture tolerance); "
+             "false: release. Starts true so that a plant started grasped (grasped0) keeps its grasp", start=True, kind="Boolean"),
     ]
     return tuple(ports)
 

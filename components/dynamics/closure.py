@@ -1,0 +1,148 @@
+"""The grasp as a closed kinematic chain: each end-effector welded to its grip frame.
+
+Planar weld: 3 constraints per arm (x, y and attitude of the end-effector equal
+those of its weld target: the grip frame composed with the small offset the
+hand had when it closed). The constrained accelerations and forces come from
+Pinocchio's `constraintDynamics` with one `CONTACT_6D` constraint per hand;
+NOTES.md measured it equal to a planar KKT system on `crba`,
+`nonLinearEffects` and frame Jacobians to 5e-16 at a fraction of the cost, and
+tests/model cross-check it again. Out-of-plane rows of the 6D weld are
+identically zero in this planar model; the proximal solver's small
+regularisation mu handles that rank deficiency.
+
+Drift control: exact projection at the end of every communication step
+(`Closure.project`), in the metric of the mass matrix. The correction is the
+impulse of internal constraint forces, so it leaves the total linear momentum
+exactly unchanged (and the angular momentum up to the square of the
+correction, about 1e-24 here). Baumgarte terms are not used: at the tolerances
+used the drift within one step stays below 1e-12 m, and projection removes it.
+"""
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from components.dynamics.model import planar_placement
+
+PROXIMAL = pin.ProximalSettings(1e-14, 1e-12, 10)   # accuracy, mu, max iterations (NOTES.md: mu = 1e-12)
+_PLANAR_ROWS = [0, 1, 5]                            # x, y, wz of a 6D motion or force
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+NO_OFFSET = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+
+
+def compose_planar(a, b):
+    """Planar pose a o b: b = (x, y, theta) expressed in frame a."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2])
+
+
+class Closure:
+    """Both hands welded to their targets on the object, for one model and one set of offsets."""
+
+    def __init__(self, model, layout, grips, offsets=NO_OFFSET):
+        """grips : (x, y, theta) of each grip frame in the object frame; offsets : each hand's pose in its grip frame."""
+        self.model, self.layout, self.offsets = model, layout, tuple(tuple(o) for o in offsets)
+        self.targets = tuple(compose_planar(g, o) for g, o in zip(grips, self.offsets))  # in the object frame
+        self.welds = pin.StdVec_RigidConstraintModel()
+        self.weld_datas = pin.StdVec_RigidConstraintData()
+        for ee, target in zip(layout.ee_frames, self.targets):
+            hand = model.frames[ee]
+            weld = pin.RigidConstraintModel(pin.ContactType.CONTACT_6D, model, hand.parentJoint, hand.placement,
+                                            layout.object_joint, planar_placement(*target), pin.ReferenceFrame.LOCAL)
+            self.welds.append(weld)
+            self.weld_datas.append(weld.createData())
+        self._initialized_for = None
+
+    def acceleration(self, data, q, v, tau):
+        """Generalized acceleration of the closed chain (fills data.lambda_c)."""
+        if self._initialized_for is not data:
+            pin.initConstraintDynamics(self.model, data, self.welds, self.weld_datas)
+            self._initialized_for = data
+        return pin.constraintDynamics(self.model, data, q, v, tau, self.welds, self.weld_datas, PROXIMAL)
+
+    def target_poses(self, q):
+        """World pose (x, y, theta) of each weld target, from the object's coordinates."""
+        return tuple(compose_planar(q[self.layout.object], t) for t in self.targets)
+
+    def hand_errors(self, data, q):
+        """Pose error of each hand against its target, (2, 3): dx, dy in I, dtheta. Needs frame placements."""
+        errors = np.empty((2, 3))
+        base_theta = q[self.layout.base][2]
+        for i, (ee, arm, target) in enumerate(zip(self.layout.ee_frames, self.layout.arms, self.target_poses(q))):
+            hand = data.oMf[ee].translation
+            errors[i] = hand[0] - target[0], hand[1] - target[1], math.remainder(base_theta + q[arm].sum() - target[2], math.tau)
+        return errors
+
+    def jacobian(self, data, q):
+        """Rows x, y, wz of the rate of `hand_errors`, (6, nv). Needs computeJointJacobians and frame placements.
+
+        The target is a point of the object: its velocity is the grip frame's
+        transported to the target point, v_t = v_g + omega x (p_t - p_g).
+        """
+        rows = []
+        for ee, grip, target in zip(self.layout.ee_frames, self.layout.grip_frames, self.target_poses(q)):
+            j_target = pin.getFrameJacobian(self.model, data, grip, _LWA)[_PLANAR_ROWS]
+            r = np.array(target[:2]) - data.oMf[grip].translation[:2]
+            j_target[0] -= r[1] * j_target[2]
+            j_target[1] += r[0] * j_target[2]
+            rows.append(pin.getFrameJacobian(self.model, data, ee, _LWA)[_PLANAR_ROWS] - j_target)
+        return np.vstack(rows)
+
+    def residual(self, data, q):
+        """Largest hand error (m, and rad counted as m at 1 m). Needs frame placements."""
+        return float(np.max(np.abs(self.hand_errors(data, q))))
+
+    def project(self, data, q, v, iterations=4):
+        """Project (q, v) onto the closed chain: Gauss-Newton position steps in the M metric, then velocities."""
+        q = q.copy()
+        for _ in range(iterations):
+            pin.computeJointJacobians(self.model, data, q)
+            pin.updateFramePlacements(self.model, data)
+            error = self.hand_errors(data, q).ravel()
+            if np.max(np.abs(error)) < 1e-15:
+                break
+            q += mass_weighted_correction(self.model, data, q, self.jacobian(data, q), error)
+        else:
+            pin.computeJointJacobians(self.model, data, q)
+            pin.updateFramePlacements(self.model, data)
+        jacobian = self.jacobian(data, q)
+        return q, v + mass_weighted_correction(self.model, data, q, jacobian, jacobian @ v)
+
+    def wrenches(self, data):
+        """Wrench (fx, fy, mz) each hand applies to the object, in I, about its grip point, (2, 3).
+
+        Pinocchio's lambda_c is the constraint force on the first body of each
+        constraint (the hand), in the LOCAL frame of the hand's contact frame;
+        the object receives its opposite. Valid after `acceleration`.
+        """
+        wrenches = np.empty((2, 3))
+        for i, weld_data in enumerate(self.weld_datas):
+            force = -data.lambda_c[6 * i:6 * i + 6]
+            rotation = weld_data.oMc1.rotation
+            wrenches[i, :2] = (rotation[:2, :2] @ force[:2]) + rotation[:2, 2] * force[2]
+            wrenches[i, 2] = rotation[2] @ force[3:]
+        return wrenches
+
+
+def mass_weighted_correction(model, data, q, jacobian, error):
+    """The smallest M-norm dx with J dx = -error: dx = -M^-1 J^T (J M^-1 J^T)^-1 error.
+
+    As a velocity change it is the impulse of the constraint forces alone,
+    which are internal: total linear and angular momentum do not change.
+    """
+    minv = pin.computeMinverse(model, data, q)
+    minv = np.triu(minv) + np.triu(minv, 1).T   # computeMinverse fills the upper triangle only
+    mjt = minv @ jacobian.T
+    return -mjt @ np.linalg.solve(jacobian @ mjt, error)
+
+
+def hand_poses_in_grips(data, layout, q, grips):
+    """Each hand's planar pose expressed in its grip frame (the weld offset if it closed now)."""
+    offsets = []
+    for ee, arm, grip in zip(layout.ee_frames, layout.arms, grips):
+        target = compose_planar(q[layout.object], grip)
+        hand = data.oMf[ee].translation
+        dx, dy = hand[0] - target[0], hand[1] - target[1]
+        c, s = math.cos(target[2]), math.sin(target[2])
+        offsets.append((c * dx + s * dy, -s * dx + c * dy, math.remainder(q[layout.base][2] + q[arm].sum() - target[2], math.tau)))
+    return tuple(offsets)

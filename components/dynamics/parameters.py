@@ -1,0 +1,162 @@
+"""Plant parameters as plain data, read from the FMU's named parameters and validated.
+
+Every check names the parameter it refuses, in the FMU's own variable names,
+so that the message a user reads in the FMI log points at what to change.
+"""
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from components.errors import ConfigurationError
+from components.interfaces import ARMS, MAX_LINKS
+
+INTEGRATOR_METHODS = ("DOP853", "RK45", "Radau")
+
+
+@dataclass(frozen=True)
+class Link:
+    length: float    # joint to next joint, m
+    mass: float      # kg
+    com: float       # joint to centroid along the link, m
+    inertia: float   # about the centroid, kg m2
+
+
+@dataclass(frozen=True)
+class Arm:
+    mount: tuple     # shoulder (x, y) in the base body frame, m
+    links: tuple     # Link, from the shoulder out
+
+
+@dataclass(frozen=True)
+class Robot:
+    base_mass: float
+    base_inertia: float
+    base_rect: tuple  # (width, height, cx, cy) in the base body frame, m
+    arms: tuple       # Arm for arm 1 and arm 2
+
+
+@dataclass(frozen=True)
+class TargetObject:
+    mass: float
+    inertia: float
+    outline: tuple    # convex polygon vertices in the object frame, m
+    grips: tuple      # (x, y, theta) of each grip frame in the object frame
+    approach: float   # approach direction (Wang's n_O), angle in the object frame, rad
+
+
+@dataclass(frozen=True)
+class CaptureTolerance:
+    position: float   # m
+    angle: float      # rad
+    speed: float      # m/s
+    rate: float       # rad/s
+
+
+@dataclass(frozen=True)
+class InitialState:
+    base: tuple       # (x, y, theta, vx, vy, omega) in I
+    q: tuple          # joint angles, arm 1 then arm 2, n_links each
+    qd: tuple
+    object: tuple     # (x, y, theta, vx, vy, omega) in I
+    grasped: bool
+    solve_ik: bool
+
+
+@dataclass(frozen=True)
+class Integrator:
+    method: str
+    rtol: float
+    atol: float
+
+
+@dataclass(frozen=True)
+class PlantParameters:
+    robot: Robot
+    object: TargetObject
+    capture: CaptureTolerance
+    initial: InitialState
+    integrator: Integrator
+
+    @property
+    def n_links(self):
+        return len(self.robot.arms[0].links)
+
+    @classmethod
+    def from_signals(cls, p):
+        """Read and validate the plant's parameters from a name -> value mapping."""
+        n = p["n_links"]
+        if not 1 <= n <= MAX_LINKS:
+            raise ConfigurationError(f"n_links must be in 1..{MAX_LINKS}, got {n}")
+        return cls(_robot(p, n), _object(p), _capture(p), _initial(p, n), _integrator(p))
+
+
+def _positive(p, name):
+    value = float(p[name])
+    if not (math.isfinite(value) and value > 0):
+        raise ConfigurationError(f"{name} must be > 0, got {value!r}")
+    return value
+
+
+def _finite(p, name):
+    value = float(p[name])
+    if not math.isfinite(value):
+        raise ConfigurationError(f"{name} must be finite, got {value!r}")
+    return value
+
+
+def _robot(p, n):
+    arms = []
+    for a in ARMS:
+        links = tuple(Link(_positive(p, f"arm{a}.link{k}.length"), _positive(p, f"arm{a}.link{k}.mass"),
+                           _finite(p, f"arm{a}.link{k}.com"), _positive(p, f"arm{a}.link{k}.inertia"))
+                      for k in range(1, n + 1))
+        arms.append(Arm((_finite(p, f"base.mount{a}.x"), _finite(p, f"base.mount{a}.y")), links))
+    rect = (_positive(p, "base.width"), _positive(p, "base.height"), _finite(p, "base.rect.cx"), _finite(p, "base.rect.cy"))
+    return Robot(_positive(p, "base.mass"), _positive(p, "base.inertia"), rect, tuple(arms))
+
+
+def parse_outline(text, name="object.outline"):
+    """Parse 'x1,y1;x2,y2;...' into a tuple of vertices; at least 3, finite, non-degenerate."""
+    try:
+        points = tuple(tuple(float(c) for c in vertex.split(",")) for vertex in text.split(";") if vertex.strip())
+    except ValueError as err:
+        raise ConfigurationError(f"{name} must read 'x1,y1;x2,y2;...', got {text!r} ({err})") from None
+    if len(points) < 3 or any(len(v) != 2 or not all(map(math.isfinite, v)) for v in points):
+        raise ConfigurationError(f"{name} needs at least 3 finite 'x,y' vertices, got {text!r}")
+    x, y = np.array(points).T
+    if abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) < 1e-12:
+        raise ConfigurationError(f"{name} encloses no area: {text!r}")
+    return points
+
+
+def _object(p):
+    grips = tuple((_finite(p, f"object.grip{a}.x"), _finite(p, f"object.grip{a}.y"), _finite(p, f"object.grip{a}.theta"))
+                  for a in ARMS)
+    return TargetObject(_positive(p, "object.mass"), _positive(p, "object.inertia"), parse_outline(p["object.outline"]),
+                        grips, _finite(p, "object.approach"))
+
+
+def _capture(p):
+    return CaptureTolerance(*(_positive(p, f"capture.{k}") for k in ("position", "angle", "speed", "rate")))
+
+
+def _initial(p, n):
+    base = tuple(_finite(p, f"base.{k}0") for k in ("x", "y", "theta", "vx", "vy", "omega"))
+    obj = tuple(_finite(p, f"object.{k}0") for k in ("x", "y", "theta", "vx", "vy", "omega"))
+    q = tuple(_finite(p, f"arm{a}.q{k}_0") for a in ARMS for k in range(1, n + 1))
+    qd = tuple(_finite(p, f"arm{a}.qd{k}_0") for a in ARMS for k in range(1, n + 1))
+    return InitialState(base, q, qd, obj, bool(p["grasped0"]), bool(p["solve_ik0"]))
+
+
+def _integrator(p):
+    method = p["integrator.method"]
+    if method not in INTEGRATOR_METHODS:
+        raise ConfigurationError(f"integrator.method must be one of {', '.join(INTEGRATOR_METHODS)}, got {method!r}")
+    return Integrator(method, _positive(p, "integrator.rtol"), _positive(p, "integrator.atol"))
+
+
+def default_signals():
+    """The plant's parameters at their defaults (Zhao et al.), as a name -> value dict."""
+    from components.interfaces import plant_parameters
+    return {port.name: port.start for port in plant_parameters()}

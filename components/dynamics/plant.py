@@ -1,0 +1,171 @@
+"""The plant block: free-flying dual-arm robot and object, free or grasped (plain Python, no FMI).
+
+State: generalized coordinates x = (q, v) of `model.Layout`, the grasp (a
+`closure.Closure` with the weld offsets, or None) and the integrator's next
+step size. Inputs are held over each communication step; the ODE is
+integrated with scipy's embedded Runge-Kutta methods inside the step. The
+integrator restarts at every communication point because the inputs jump
+there; the step size it last proposed is kept as part of the state, so that a
+restored state continues bit for bit.
+"""
+import numpy as np
+import pinocchio as pin
+from scipy.integrate import DOP853, RK45, Radau
+from scipy.optimize import least_squares
+
+from components.dynamics.closure import NO_OFFSET, Closure, hand_poses_in_grips, mass_weighted_correction
+from components.dynamics.model import build_model, pack_configuration
+from components.dynamics.outputs import plant_outputs
+from components.dynamics.parameters import PlantParameters
+from components.errors import InconsistentStateError, IntegrationError, require_finite
+from components.interfaces import ARMS, plant_inputs
+
+INTEGRATORS = {"DOP853": DOP853, "RK45": RK45, "Radau": Radau}
+ACTUATION = tuple(p.name for p in plant_inputs() if p.kind == "Real")
+
+
+class DualArmPlantModel:
+    """Rigid-body dynamics of the robot and its object on Pinocchio; implements the block protocol."""
+
+    def __init__(self, params):
+        self.params = params
+        self.model, self.layout = build_model(params.robot, params.object)
+        self.data = self.model.createData()
+        self.nv = self.model.nv
+        self.closure = None
+        self.h_next = None
+        self._torque_names = tuple(tuple(f"arm{a}.tau{k}" for k in range(1, self.layout.n_links + 1)) for a in ARMS)
+        self.x = np.concatenate(self._initial_state())
+
+    @classmethod
+    def from_parameters(cls, signals):
+        return cls(PlantParameters.from_signals(signals))
+
+    @property
+    def grasped(self):
+        return self.closure is not None
+
+    # ------------------------------------------------------------------ initial state
+    def _initial_state(self):
+        init, lay = self.params.initial, self.layout
+        q = pack_configuration(lay, init.base[:3], init.q, init.object[:3])
+        v = pack_configuration(lay, init.base[3:], init.qd, init.object[3:])
+        if init.grasped:
+            if init.solve_ik:
+                q = self._solve_closure_ik(q)
+            self._check_initial_closure(q)
+            self._weld(q)
+            q, v = self.closure.project(self.data, q, v)
+        return q, v
+
+    def _solve_closure_ik(self, q):
+        """Joint angles of each arm that put its hand on its grip frame; base and object stay as given."""
+        q = q.copy()
+        exact = Closure(self.model, self.layout, self.params.object.grips)
+        for i, arm in enumerate(self.layout.arms):
+            def residual(q_arm, arm=arm, i=i):
+                q[arm] = q_arm
+                pin.framesForwardKinematics(self.model, self.data, q)
+                return exact.hand_errors(self.data, q)[i]
+            q[arm] = least_squares(residual, q[arm], xtol=1e-15, ftol=1e-15, gtol=1e-15).x
+        return q
+
+    def _check_initial_closure(self, q):
+        pin.framesForwardKinematics(self.model, self.data, q)
+        errors = np.array(hand_poses_in_grips(self.data, self.layout, q, self.params.object.grips))
+        tol = self.params.capture
+        for a, (dx, dy, dth) in zip(ARMS, errors):
+            distance = float(np.hypot(dx, dy))
+            if distance > tol.position or abs(dth) > tol.angle:
+                raise InconsistentStateError(
+                    f"grasped0 is true but end-effector {a} is {distance:.3g} m and {dth:.3g} rad from grip point {a} "
+                    f"(capture.position = {tol.position:g} m, capture.angle = {tol.angle:g} rad): change base.*0, "
+                    f"arm{a}.q*_0 or object.*0, set solve_ik0 = true, or set grasped0 = false")
+
+    # ------------------------------------------------------------------ grasp events
+    def _weld(self, q):
+        """Close both hands where they are: each weld offset is the hand's pose in its grip frame."""
+        pin.framesForwardKinematics(self.model, self.data, q)
+        grips = self.params.object.grips
+        self.closure = Closure(self.model, self.layout, grips, hand_poses_in_grips(self.data, self.layout, q, grips))
+
+    def within_capture(self, q, v):
+        """True when both hands are within the capture tolerances of their grip frames."""
+        nominal = Closure(self.model, self.layout, self.params.object.grips)
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        errors = nominal.hand_errors(self.data, q)
+        rates = (nominal.jacobian(self.data, q) @ v).reshape(2, 3)
+        tol = self.params.capture
+        return bool(np.all(np.hypot(errors[:, 0], errors[:, 1]) <= tol.position) and np.all(np.abs(errors[:, 2]) <= tol.angle)
+                    and np.all(np.hypot(rates[:, 0], rates[:, 1]) <= tol.speed) and np.all(np.abs(rates[:, 2]) <= tol.rate))
+
+    def _update_grasp(self, want_grasp):
+        q, v = self.x[:self.nv], self.x[self.nv:]
+        if self.grasped and not want_grasp:
+            self.closure = None
+        elif want_grasp and not self.grasped and self.within_capture(q, v):
+            self._weld(q)   # plastic impact: the constraint impulse zeroes the relative hand velocities
+            pin.computeJointJacobians(self.model, self.data, q)
+            pin.updateFramePlacements(self.model, self.data)
+            jacobian = self.closure.jacobian(self.data, q)
+            self.x[self.nv:] = v + mass_weighted_correction(self.model, self.data, q, jacobian, jacobian @ v)
+
+    # ------------------------------------------------------------------ dynamics
+    def generalized_forces(self, signals):
+        """Joint torques, and the base force (body frame) and torque, as generalized forces."""
+        f = np.zeros(self.nv)
+        c, s = np.cos(self.x[2]), np.sin(self.x[2])
+        fx, fy = signals["base.fx"], signals["base.fy"]
+        f[0], f[1], f[2] = c * fx - s * fy, s * fx + c * fy, signals["base.tau"]
+        for arm, names in zip(self.layout.arms, self._torque_names):
+            f[arm] = [signals[n] for n in names]
+        return f
+
+    def acceleration(self, q, v, tau):
+        """Generalized acceleration: constrained dynamics when grasped, ABA otherwise."""
+        if self.closure is not None:
+            return self.closure.acceleration(self.data, q, v, tau)
+        return pin.aba(self.model, self.data, q, v, tau)
+
+    def _integrate(self, tau, t, dt):
+        nv = self.nv
+
+        def rhs(_t, x):
+            return np.concatenate((x[nv:], self.acceleration(x[:nv], x[nv:], tau)))
+
+        cfg = self.params.integrator
+        t_end = t + dt
+        first = min(self.h_next, t_end - t) if self.h_next else None   # t_end - t, not dt: scipy checks the bound exactly
+        solver = INTEGRATORS[cfg.method](rhs, t, self.x, t_end, rtol=cfg.rtol, atol=cfg.atol, first_step=first)
+        message = None
+        while solver.status == "running":
+            message = solver.step()
+        if solver.status != "finished":
+            raise IntegrationError(f"{cfg.method} stopped at t = {solver.t:.9g} s: {message}")
+        self.h_next = float(solver.h_abs) if solver.h_abs else None
+        return solver.y
+
+    # ------------------------------------------------------------------ block protocol
+    def step(self, signals, t, dt):
+        require_finite(signals, ACTUATION)
+        self._update_grasp(bool(signals["grasp"]))
+        tau = self.generalized_forces(signals)
+        x = self._integrate(tau, t, dt)
+        if self.closure is not None:
+            x = np.concatenate(self.closure.project(self.data, x[:self.nv], x[self.nv:]))
+        self.x = x
+        return plant_outputs(self, tau)
+
+    def outputs(self, signals):
+        return plant_outputs(self, self.generalized_forces(signals))
+
+    def get_state(self):
+        return {"x": self.x.tolist(), "h_next": self.h_next,
+                "offsets": None if self.closure is None else [list(o) for o in self.closure.offsets]}
+
+    def set_state(self, state):
+        self.x = np.array(state["x"], dtype=float)
+        self.h_next = state["h_next"]
+        offsets = state["offsets"]
+        self.closure = None if offsets is None else Closure(self.model, self.layout, self.params.object.grips, offsets)

@@ -1,0 +1,36 @@
+"""Guard for the one interpreter that all pythonfmu FMUs of a process share.
+
+Every FMU of this project bundles the whole `components` package under that
+same name, and Python imports a module once per process: the second FMU
+loaded uses the first one's copy. That is harmless exactly when both copies
+are the same code, so each FMU's entry script calls `require_bundle` with the
+digest of the sources it was built from, and refuses to load (naming both
+copies) when the `components` already imported differs.
+"""
+import hashlib
+from pathlib import Path
+
+import components
+
+
+def source_digest(package_dir):
+    """SHA-256 of every .py file under `package_dir` (relative path and bytes, sorted)."""
+    root = Path(package_dir)
+    digest = hashlib.sha256()
+    for path in sorted(p for p in root.rglob("*.py") if "__pycache__" not in p.parts):
+        digest.update(path.relative_to(root).as_posix().encode())
+        digest.update(b"\0")
+        digest.update(path.read_bytes())
+        digest.update(b"\0")
+    return digest.hexdigest()
+
+
+def require_bundle(expected, fmu_name):
+    """Raise ImportError unless the imported `components` has the sources `fmu_name` was built from."""
+    loaded_dir = Path(components.__file__).parent
+    found = source_digest(loaded_dir)
+    if found != expected:
+        raise ImportError(
+            f"FMU {fmu_name} was built from components {expected[:12]}, but this process already imported "
+            f"components {found[:12]} from {loaded_dir}: FMUs from different builds cannot share one Python "
+            f"process. Rebuild them all from one source tree (python build.py).")

@@ -1,0 +1,158 @@
+"""Unit-test one FMU as a user would: load the .fmu with fmpy, set parameters, drive inputs, collect outputs.
+
+    from system.harness import FmuHarness
+
+    with FmuHarness("fmus/DualArmPlant.fmu", parameters={"grasped0": False}) as plant:
+        first = plant.outputs(["object.x"])                  # after initialization
+        rows = plant.run(5.0, 0.01, inputs={"arm1.tau1": lambda t: 0.1 * t}, outputs=["arm1.q1"])
+
+Inputs are constants, functions of time, or arrays with one value per step
+(value k is held over [t_k, t_k+1)). `run` returns a numpy structured array
+with a `time` column and one column per output, the first row at the start
+time. FMU state can be saved, restored and (de)serialized. A non-OK FMI status
+raises `FmuCallError` with the status and the FMU's log messages.
+"""
+import shutil
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+
+STATUS = {0: "ok", 1: "warning", 2: "discard", 3: "error", 4: "fatal", 5: "pending"}
+
+
+class FmuCallError(RuntimeError):
+    """An FMI call returned a non-OK status; carries the status name and the FMU's log."""
+
+    def __init__(self, call, status, log):
+        self.call, self.status, self.log = call, status, list(log)
+        detail = "; ".join(message for _, message in self.log[-5:]) or "no log message"
+        super().__init__(f"{call} returned {status}: {detail}")
+
+
+class FmuHarness:
+    """One instance of one FMU, initialized and ready to step."""
+
+    def __init__(self, path, parameters=None, start_time=0.0, instance_name="instance"):
+        self.path = str(path)
+        self.description = read_model_description(self.path)
+        self.variables = {v.name: v for v in self.description.modelVariables}
+        self._unzipped = extract(self.path)
+        self.log = []
+        self._callback = fmi2CallbackLoggerTYPE(self._record)   # keep a reference: C holds the pointer
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = self._callback
+        callbacks.allocateMemory, callbacks.freeMemory = defaultCallbacks.allocateMemory, defaultCallbacks.freeMemory
+        self.fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=self._unzipped,
+                             modelIdentifier=self.description.coSimulation.modelIdentifier, instanceName=instance_name)
+        self.time = start_time
+        self._call("fmi2Instantiate", self.fmu.instantiate, loggingOn=True, callbacks=callbacks)
+        self._call("fmi2SetupExperiment", self.fmu.setupExperiment, startTime=start_time)
+        self.set(parameters or {})
+        self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
+        self._call("fmi2ExitInitializationMode", self.fmu.exitInitializationMode)
+
+    # ------------------------------------------------------------------ plumbing
+    def _record(self, _env, _instance, status, _category, message):
+        self.log.append((STATUS.get(status, str(status)), message.decode("utf-8", "replace")))
+
+    def _call(self, name, function, *args, **kwargs):
+        try:
+            return function(*args, **kwargs)
+        except FMICallException as err:
+            raise FmuCallError(name, STATUS.get(err.status, str(err.status)), self.log) from None
+
+    def _variable(self, name):
+        try:
+            return self.variables[name]
+        except KeyError:
+            raise KeyError(f"{self.description.modelName} has no variable {name!r}") from None
+
+    # ------------------------------------------------------------------ values
+    def set(self, values):
+        """Set variables by name (type taken from the model description)."""
+        for name, value in values.items():
+            var = self._variable(name)
+            setter = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger,
+                      "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}[var.type]
+            if var.type == "String":
+                value = value.encode() if isinstance(value, str) else value
+            self._call(f"fmi2Set{var.type}({name})", setter, [var.valueReference], [value])
+
+    def get(self, name):
+        var = self._variable(name)
+        getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger,
+                  "Boolean": self.fmu.getBoolean, "String": self.fmu.getString}[var.type]
+        return self._call(f"fmi2Get{var.type}({name})", getter, [var.valueReference])[0]
+
+    def outputs(self, names=None):
+        """Current values of `names` (default: every output) as a dict."""
+        names = names or [n for n, v in self.variables.items() if v.causality == "output"]
+        return {n: self.get(n) for n in names}
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, step_size, inputs=None):
+        """Set `inputs` (name -> value), do one step from the current time; return the new time."""
+        self.set(inputs or {})
+        self._call(f"fmi2DoStep(t = {self.time:.9g} s)", self.fmu.doStep, currentCommunicationPoint=self.time,
+                   communicationStepSize=step_size)
+        self.time += step_size
+        return self.time
+
+    def run(self, stop_time, step_size, inputs=None, outputs=None):
+        """Step from the current time to `stop_time`; return the outputs at every communication point."""
+        inputs = inputs or {}
+        names = outputs or [n for n, v in self.variables.items() if v.causality == "output"]
+        start, n_steps = self.time, int(round((stop_time - self.time) / step_size))
+        rows = np.zeros(n_steps + 1, dtype=[("time", float)] + [(n, float) for n in names])
+        rows[0] = (start, *[self.get(n) for n in names])
+        for k in range(n_steps):
+            t = start + k * step_size
+            self.set({n: _input_value(u, k, t) for n, u in inputs.items()})
+            self._call(f"fmi2DoStep(t = {t:.9g} s)", self.fmu.doStep, currentCommunicationPoint=t,
+                       communicationStepSize=step_size)
+            self.time = start + (k + 1) * step_size
+            rows[k + 1] = (self.time, *[self.get(n) for n in names])
+        return rows
+
+    # ------------------------------------------------------------------ state
+    def get_state(self):
+        return self._call("fmi2GetFMUstate", self.fmu.getFMUState), self.time
+
+    def set_state(self, state):
+        handle, self.time = state
+        self._call("fmi2SetFMUstate", self.fmu.setFMUState, handle)
+
+    def serialize_state(self, state):
+        return bytes(self._call("fmi2SerializeFMUstate", self.fmu.serializeFMUState, state[0])), state[1]
+
+    def deserialize_state(self, serialized):
+        data, time = serialized
+        return self._call("fmi2DeSerializeFMUstate", self.fmu.deserializeFMUState, data), time
+
+    # ------------------------------------------------------------------ lifetime
+    def close(self):
+        if self.fmu is None:
+            return
+        try:
+            self.fmu.terminate()
+        except FMICallException:
+            pass   # terminating after a fault is allowed to fail; freeing is what matters
+        self.fmu.freeInstance()
+        self.fmu = None
+        shutil.rmtree(self._unzipped, ignore_errors=True)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def _input_value(source, k, t):
+    if callable(source):
+        return source(t)
+    if isinstance(source, (list, tuple, np.ndarray)):
+        return source[k]
+    return source
