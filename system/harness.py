@@ -34,7 +34,9 @@ class FmuCallError(RuntimeError):
 class FmuHarness:
     """One instance of one FMU, initialized and ready to step."""
 
-    def __init__(self, path, parameters=None, start_time=0.0, instance_name="instance"):
+    def __init__(self, path, parameters=None, start_time=0.0, instance_name="instance", initialize=True):
+        """Instantiate and set `parameters`; with `initialize` False, stay in initialization mode
+        (inputs set and outputs read there are consistent at the start time) until `initialize()`."""
         self.path = str(path)
         self.description = read_model_description(self.path)
         self.variables = {v.name: v for v in self.description.modelVariables}
@@ -51,7 +53,14 @@ class FmuHarness:
         self._call("fmi2SetupExperiment", self.fmu.setupExperiment, startTime=start_time)
         self.set(parameters or {})
         self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
+        self.initialized = False
+        if initialize:
+            self.initialize()
+
+    def initialize(self):
+        """Leave initialization mode (fmi2ExitInitializationMode)."""
         self._call("fmi2ExitInitializationMode", self.fmu.exitInitializationMode)
+        self.initialized = True
 
     # ------------------------------------------------------------------ plumbing
     def _record(self, _env, _instance, status, _category, message):
