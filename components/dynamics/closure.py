@@ -25,7 +25,6 @@ import pinocchio as pin
 from components.dynamics.model import planar_placement
 
 PROXIMAL = pin.ProximalSettings(1e-14, 1e-12, 10)   # accuracy, mu, max iterations (NOTES.md: mu = 1e-12)
-_PLANAR_ROWS = [0, 1, 5]                            # x, y, wz of a 6D motion or force
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 NO_OFFSET = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 
@@ -79,34 +78,44 @@ class Closure:
         The target is a point of the object: its velocity is the grip frame's
         transported to the target point, v_t = v_g + omega x (p_t - p_g).
         """
-        rows = []
-        for ee, grip, target in zip(self.layout.ee_frames, self.layout.grip_frames, self.target_poses(q)):
-            j_target = pin.getFrameJacobian(self.model, data, grip, _LWA)[_PLANAR_ROWS]
-            r = np.array(target[:2]) - data.oMf[grip].translation[:2]
-            j_target[0] -= r[1] * j_target[2]
-            j_target[1] += r[0] * j_target[2]
-            rows.append(pin.getFrameJacobian(self.model, data, ee, _LWA)[_PLANAR_ROWS] - j_target)
-        return np.vstack(rows)
+        rows = np.empty((6, self.model.nv))
+        for i, (ee, grip, target) in enumerate(zip(self.layout.ee_frames, self.layout.grip_frames, self.target_poses(q))):
+            j_grip = pin.getFrameJacobian(self.model, data, grip, _LWA)
+            relative = pin.getFrameJacobian(self.model, data, ee, _LWA) - j_grip
+            p_grip = data.oMf[grip].translation
+            rx, ry = target[0] - p_grip[0], target[1] - p_grip[1]
+            rows[3 * i] = relative[0] + ry * j_grip[5]
+            rows[3 * i + 1] = relative[1] - rx * j_grip[5]
+            rows[3 * i + 2] = relative[5]
+        return rows
 
     def residual(self, data, q):
         """Largest hand error (m, and rad counted as m at 1 m). Needs frame placements."""
         return float(np.max(np.abs(self.hand_errors(data, q))))
 
-    def project(self, data, q, v, iterations=4):
-        """Project (q, v) onto the closed chain: Gauss-Newton position steps in the M metric, then velocities."""
+    def project(self, data, q, v, iterations=4, threshold=1e-13):
+        """Project (q, v) onto the closed chain: Gauss-Newton position steps in the M metric, then velocities.
+
+        A correction is applied only while the error exceeds `threshold`
+        (m, rad; m/s, rad/s): far below the 1e-9 m the plant promises, and it
+        spares the mass-matrix solves on the many steps that need none.
+        """
         q = q.copy()
         for _ in range(iterations):
             pin.computeJointJacobians(self.model, data, q)
             pin.updateFramePlacements(self.model, data)
             error = self.hand_errors(data, q).ravel()
-            if np.max(np.abs(error)) < 1e-15:
+            if np.max(np.abs(error)) < threshold:
                 break
             q += mass_weighted_correction(self.model, data, q, self.jacobian(data, q), error)
         else:
             pin.computeJointJacobians(self.model, data, q)
             pin.updateFramePlacements(self.model, data)
         jacobian = self.jacobian(data, q)
-        return q, v + mass_weighted_correction(self.model, data, q, jacobian, jacobian @ v)
+        rate = jacobian @ v
+        if np.max(np.abs(rate)) < threshold:
+            return q, v
+        return q, v + mass_weighted_correction(self.model, data, q, jacobian, rate)
 
     def wrenches(self, data):
         """Wrench (fx, fy, mz) each hand applies to the object, in I, about its grip point, (2, 3).
