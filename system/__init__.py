@@ -1,0 +1,49 @@
+"""Co-simulation master for FMI 2.0 co-simulation FMUs (knows FMI, never robots).
+
+Python API::
+
+    import system
+    desc = system.load_system("loop")            # system/systems/loop.toml, or a .toml/.ssd/.ssp path
+    desc.set_parameter("gain.k", -2.0)           # or desc.with_overrides({"gain.k": -2.0})
+    result = system.run(desc, stop_time=1.0, step=0.01, algorithm="gauss-seidel")
+    result.data["integrator.x"], result.summary["wall_time"]
+
+`run(..., out_dir=DIR)` also writes DIR/results.csv, DIR/summary.json and
+plots; without `out_dir` nothing is written. Reuse one `Session` (extracted
+FMUs, loaded libraries) across many runs: `run(desc, session=session)`.
+"""
+from pathlib import Path
+
+from system.description import Component, Connection, DefaultExperiment, SystemDescription
+from system.errors import DescriptionError, FmuFault, Interrupted, MasterError, WiringError
+from system.execution import RunResult, run
+from system.runtime import Session
+
+SYSTEMS = Path(__file__).resolve().parent / "systems"
+
+__all__ = ["Component", "Connection", "DefaultExperiment", "SystemDescription", "DescriptionError",
+           "FmuFault", "Interrupted", "MasterError", "WiringError", "RunResult", "Session", "run",
+           "load_system", "list_systems", "SYSTEMS"]
+
+
+def list_systems():
+    """Names of the systems in system/systems/, sorted."""
+    return sorted(p.stem for p in SYSTEMS.glob("*.toml"))
+
+
+def load_system(name_or_path):
+    """A `SystemDescription` from a system name or a .toml, .ssd or .ssp path."""
+    path = Path(name_or_path)
+    if path.suffix not in (".toml", ".ssd", ".ssp"):
+        path = SYSTEMS / f"{name_or_path}.toml"
+        if not path.is_file():
+            known = ", ".join(list_systems()) or "none"
+            raise DescriptionError(f"no system {name_or_path!r} in {SYSTEMS} (known: {known}) "
+                                   "and not a .toml/.ssd/.ssp path")
+    if not path.is_file():
+        raise DescriptionError(f"{path}: no such file")
+    if path.suffix == ".toml":
+        from system.toml_format import read_toml
+        return read_toml(path)
+    from system import ssp
+    return ssp.read_ssp(path) if path.suffix == ".ssp" else ssp.read_ssd(path)

@@ -1,0 +1,149 @@
+"""Checks of a description against its FMUs' model descriptions, before anything is instantiated.
+
+Every check appends plain-English problems that name the connection,
+instance or variable; `check` raises one `WiringError` listing them all.
+"""
+from collections import Counter
+
+from system import graph
+from system.description import match_recorded
+from system.errors import WiringError
+
+SETTABLE_CAUSALITIES = ("parameter", "input")
+TRANSFERABLE = ("Real", "Integer", "Boolean")
+
+
+def load_models(description, session):
+    """Model descriptions by instance name, and the problems met reading them."""
+    models, problems = {}, []
+    for name, count in Counter(c.name for c in description.elements).items():
+        if count > 1:
+            problems.append(f"instance {name!r} is declared {count} times")
+    for component in description.elements:
+        path = description.fmu_path(component)
+        if not path.is_file():
+            problems.append(f"instance {component.name}: FMU not found: {path}")
+            continue
+        try:
+            models[component.name] = session.model_description(path)
+        except Exception as err:  # fmpy raises bare Exceptions for unreadable FMUs
+            problems.append(f"instance {component.name}: cannot read {path.name}: {err}")
+    return models, problems
+
+
+def check(description, models, problems=()):
+    """Raise `WiringError` with every problem of `description`; return quietly if there is none."""
+    problems = list(problems)
+    variables = {name: {v.name: v for v in md.modelVariables} for name, md in models.items()}
+    problems += check_connections(description, variables)
+    problems += check_parameters(description, variables)
+    problems += check_settings(description, variables)
+    if not problems:
+        problems += [f"algebraic loop: {text}" for text in graph.algebraic_loops(description, models)]
+    if problems:
+        raise WiringError(problems)
+
+
+def _lookup(variables, instance, name, where):
+    """(variable, problem): the ModelVariable `instance.name`, or a problem naming `where`."""
+    if instance not in variables:
+        return None, f"{where}: unknown instance {instance!r}"
+    variable = variables[instance].get(name)
+    if variable is None:
+        return None, f"{where}: instance {instance!r} has no variable {name!r}"
+    return variable, None
+
+
+def check_connections(description, variables):
+    """Unknown ends, wrong causalities, inputs fed twice, type and unit mismatches."""
+    problems, feeders = [], {}
+    for c in description.connections:
+        start, p1 = _lookup(variables, c.startElement, c.startConnector, f"connection '{c}'")
+        end, p2 = _lookup(variables, c.endElement, c.endConnector, f"connection '{c}'")
+        problems += [p for p in (p1, p2) if p and p not in problems]
+        feeders.setdefault((c.endElement, c.endConnector), []).append(str(c))
+        if start is None or end is None:
+            continue
+        problems += _pair_problems(c, start, end)
+    for (instance, name), sources in feeders.items():
+        if len(sources) > 1:
+            problems.append(f"input {instance}.{name} is fed {len(sources)} times: "
+                            + ", ".join(f"'{s}'" for s in sources))
+    return problems
+
+
+def _pair_problems(c, start, end):
+    """What is wrong with connecting `start` to `end` (ModelVariables of connection `c`)."""
+    problems = []
+    if start.causality != "output":
+        problems.append(f"connection '{c}': start {c.startElement}.{c.startConnector} is "
+                        f"{'an' if start.causality == 'input' else 'a'} {start.causality}, expected an output")
+    if end.causality != "input":
+        problems.append(f"connection '{c}': end {c.endElement}.{c.endConnector} is "
+                        f"{'an' if end.causality == 'output' else 'a'} {end.causality}, expected an input")
+    if start.type != end.type:
+        problems.append(f"connection '{c}': type mismatch, {start.type} -> {end.type}")
+    elif start.type not in TRANSFERABLE:
+        problems.append(f"connection '{c}': {start.type} connections are not supported")
+    unit_a, unit_b = _unit(start), _unit(end)
+    if unit_a and unit_b and unit_a != unit_b:
+        problems.append(f"connection '{c}': unit mismatch, {unit_a!r} -> {unit_b!r}")
+    return problems
+
+
+def _unit(variable):
+    """The declared unit (own or via its declared type), or None."""
+    if variable.unit:
+        return variable.unit
+    return getattr(variable.declaredType, "unit", None) if variable.declaredType else None
+
+
+def settable(variable):
+    """Whether FMI 2 allows setting `variable` before initialization (fmi2SetXXX on a start value)."""
+    if variable.variability == "constant":
+        return False
+    return variable.causality in SETTABLE_CAUSALITIES or variable.initial in ("exact", "approx")
+
+
+def check_parameters(description, variables):
+    """Parameter bindings that name no variable or one that cannot be set."""
+    problems = []
+    for component in description.elements:
+        for name in component.parameterBindings:
+            variable, problem = _lookup(variables, component.name, name, f"parameter {component.name}.{name}")
+            if component.name not in variables:
+                continue  # its FMU is missing: already reported once
+            if problem:
+                problems.append(problem)
+            elif not settable(variable):
+                problems.append(f"parameter {component.name}.{name} is not settable "
+                                f"(causality {variable.causality}, variability {variable.variability})")
+            elif variable.type == "String" and not isinstance(component.parameterBindings[name], str):
+                problems.append(f"parameter {component.name}.{name} is a String, got "
+                                f"{component.parameterBindings[name]!r}")
+    return problems
+
+
+def check_settings(description, variables):
+    """Step multiples, algorithm, explicit order, loop breaks and record patterns."""
+    from system.algorithms import ALGORITHMS  # imported late: the algorithms import this package
+    problems, names = [], [c.name for c in description.elements]
+    if description.algorithm not in ALGORITHMS:
+        problems.append(f"algorithm {description.algorithm!r} is unknown; known: {', '.join(ALGORITHMS)}")
+    if not description.baseStepSize > 0:
+        problems.append(f"base step must be > 0, got {description.baseStepSize!r}")
+    for c in description.elements:
+        if not isinstance(c.stepMultiple, int) or c.stepMultiple < 1:
+            problems.append(f"instance {c.name}: step multiple must be an integer >= 1, got {c.stepMultiple!r}")
+    if description.executionOrder is not None:
+        order = list(description.executionOrder)
+        problems += [f"order: unknown instance {n!r}" for n in order if n not in names]
+        problems += [f"order: instance {n!r} is missing" for n in names if n not in order]
+        problems += [f"order: instance {n!r} appears {k} times" for n, k in Counter(order).items() if k > 1]
+    known = set(description.connections)
+    problems += [f"break_loops: '{c}' is not a connection of the system" for c in description.loopBreaks
+                 if c not in known]
+    qualified = [f"{i}.{v}" for i in names if i in variables for v in variables[i]]
+    _, unmatched = match_recorded(description.recorded, qualified)
+    problems += [f"record: pattern {p!r} matches no variable" for p in unmatched]
+    return problems

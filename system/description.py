@@ -1,0 +1,163 @@
+"""System descriptions as plain data, with SSP 1.0 field names.
+
+A `SystemDescription` is what every reader (TOML, SSD, SSP) produces and what
+the master consumes: components (SSP `Component`: `name`, `source`, parameter
+bindings), connections (SSP `Connection`: `startElement`, `startConnector`,
+`endElement`, `endConnector`) and a `DefaultExperiment` (`startTime`,
+`stopTime`). What SSP does not standardise (base step, algorithm, step
+multiples, recorded variables, loop breaking) sits in extra fields named in the
+same style; the SSP writer stores them as OSP annotations where libcosim reads
+them (`osp:FixedStepAlgorithm baseStepSize`, `osp:StepSizeHint`).
+"""
+import copy
+import fnmatch
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from system.errors import DescriptionError
+
+REPOSITORY = Path(__file__).resolve().parent.parent
+FMU_FOLDER = REPOSITORY / "fmus"
+
+
+@dataclass
+class Component:
+    """One instance of an FMU (SSP `ssd:Component`).
+
+    `parameterBindings` maps variable name -> value (float, int, bool or str),
+    set before initialization; `stepMultiple` m makes the instance communicate
+    every m base steps.
+    """
+
+    name: str
+    source: str
+    parameterBindings: dict = field(default_factory=dict)
+    stepMultiple: int = 1
+
+
+@dataclass(frozen=True)
+class Connection:
+    """A connection `startElement.startConnector -> endElement.endConnector` (SSP `ssd:Connection`)."""
+
+    startElement: str
+    startConnector: str
+    endElement: str
+    endConnector: str
+
+    def __str__(self):
+        return f"{self.startElement}.{self.startConnector} -> {self.endElement}.{self.endConnector}"
+
+    @classmethod
+    def parse(cls, text):
+        """Read `"a.out -> b.in"`; the first dot splits instance from variable (variables may hold dots)."""
+        try:
+            start, end = (part.strip() for part in text.split("->"))
+            (a, x), (b, y) = start.split(".", 1), end.split(".", 1)
+        except ValueError:
+            raise DescriptionError(f"connection {text!r} is not of the form 'a.out -> b.in'") from None
+        return cls(a, x, b, y)
+
+
+@dataclass
+class DefaultExperiment:
+    """Start and stop time of the run (SSP `ssd:DefaultExperiment`)."""
+
+    startTime: float = 0.0
+    stopTime: float = 1.0
+
+
+@dataclass
+class SystemDescription:
+    """A whole co-simulation: what to instantiate, how to wire it, how to run it.
+
+    Parameters
+    ----------
+    name : str
+    elements : list of Component
+    connections : list of Connection
+    defaultExperiment : DefaultExperiment
+    baseStepSize : float
+        Base communication step h; instance i communicates every `stepMultiple` * h.
+    algorithm : str
+        A key of `system.master.ALGORITHMS` ("jacobi", "gauss-seidel").
+    executionOrder : list of str or None
+        Explicit Gauss-Seidel order (instance names); None derives it from the connections.
+    loopBreaks : list of Connection
+        Connections whose end is evaluated with the previous communication point's value.
+    recorded : list of str
+        Patterns `instance.variable` with fnmatch wildcards (`plant.*`); empty records every output.
+    baseDirectory : Path
+        Folder that relative `source` paths are resolved against (then `fmus/`).
+    """
+
+    name: str
+    elements: list = field(default_factory=list)
+    connections: list = field(default_factory=list)
+    defaultExperiment: DefaultExperiment = field(default_factory=DefaultExperiment)
+    baseStepSize: float = 1e-2
+    algorithm: str = "jacobi"
+    executionOrder: list = None
+    loopBreaks: list = field(default_factory=list)
+    recorded: list = field(default_factory=list)
+    baseDirectory: Path = field(default_factory=Path.cwd)
+    scenario: str = None
+
+    def component(self, name):
+        """The component called `name`, or None."""
+        return next((c for c in self.elements if c.name == name), None)
+
+    def fmu_path(self, component):
+        """Resolve a component's `source`: absolute, else relative to the description, else in `fmus/`."""
+        source = Path(component.source)
+        for candidate in (source, self.baseDirectory / source, FMU_FOLDER / source):
+            if candidate.is_file():
+                return candidate.resolve()
+        return (self.baseDirectory / source).resolve()
+
+    def set_parameter(self, qualified_name, value):
+        """Bind `instance.variable` to `value`; the wiring checks reject names that do not exist."""
+        instance, _, variable = qualified_name.partition(".")
+        component = self.component(instance)
+        if component is None or not variable:
+            raise DescriptionError(f"--set {qualified_name}: no instance {instance!r} in system {self.name!r}")
+        component.parameterBindings[variable] = value
+        return self
+
+    def with_overrides(self, parameters=None, **fields):
+        """A deep copy with `parameters` ({"inst.var": value}) bound and other fields replaced."""
+        other = copy.deepcopy(self)
+        for key, value in (parameters or {}).items():
+            other.set_parameter(key, value)
+        for key, value in fields.items():
+            if not hasattr(other, key):
+                raise DescriptionError(f"SystemDescription has no field {key!r}")
+            setattr(other, key, value)
+        return other
+
+
+def match_recorded(patterns, variables):
+    """Expand record patterns against `variables` (qualified names, in order).
+
+    Returns the matched names (each once, in pattern order) and the patterns
+    that matched nothing, for the wiring checks to report.
+    """
+    matched, unmatched = [], []
+    for pattern in patterns:
+        hits = [v for v in variables if fnmatch.fnmatchcase(v, pattern)]
+        if not hits:
+            unmatched.append(pattern)
+        matched.extend(v for v in hits if v not in matched)
+    return matched, unmatched
+
+
+def parse_value(text):
+    """Read a `--set` value: true/false, an int, a float, else the string itself."""
+    lowered = text.strip().lower()
+    if lowered in ("true", "false"):
+        return lowered == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text

@@ -1,0 +1,76 @@
+"""Errors of the co-simulation master; each message names its culprit.
+
+`DescriptionError` is a description file that cannot be read, `WiringError`
+collects every problem found before anything is instantiated, and `FmuFault`
+is an FMI call that returned discard, error or fatal during a run.
+"""
+
+STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
+
+
+class MasterError(Exception):
+    """Base class of every error the master raises on purpose."""
+
+
+class DescriptionError(MasterError, ValueError):
+    """A system description (TOML, SSD or SSP) is malformed; the message names file and field."""
+
+
+class WiringError(MasterError, ValueError):
+    """Every problem found in a description, collected before anything is instantiated.
+
+    Parameters
+    ----------
+    problems : list of str
+        One line per problem, each naming the connection, instance or variable.
+    """
+
+    def __init__(self, problems):
+        self.problems = list(problems)
+        lines = "\n".join(f"  - {p}" for p in self.problems)
+        super().__init__(f"{len(self.problems)} problem(s) in the system description:\n{lines}")
+
+
+class FmuFault(MasterError, RuntimeError):
+    """An FMI call failed; the run stopped at `time` and every instance was freed.
+
+    Parameters
+    ----------
+    instance : str
+        Name of the instance whose call failed ("" when the failure is not an FMI status).
+    call : str
+        Name of the FMI function, e.g. "fmi2DoStep".
+    time : float
+        Communication point at which the call was made.
+    status : int
+        FMI status (2 discard, 3 error, 4 fatal); -1 for an interruption (Ctrl-C).
+    log : list of str
+        The instance's log messages, oldest first.
+    terminated : bool or None
+        fmi2Terminated as reported by fmi2GetBooleanStatus after a discard, None if not asked.
+    """
+
+    def __init__(self, instance, call, time, status, log=(), terminated=None):
+        self.instance, self.call, self.time, self.status = instance, call, time, status
+        self.log, self.terminated = list(log), terminated
+        name = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else "interrupted"
+        text = f"{instance}: {call} returned {name} at t={time:.9g}"
+        if terminated is not None:
+            text += f" (fmi2Terminated={terminated})"
+        if self.log:
+            text += "\n" + "\n".join(f"  {line}" for line in self.log[-20:])
+        super().__init__(text)
+
+    @property
+    def status_name(self):
+        """The FMI status as a word: "discard", "error", "fatal" or "interrupted"."""
+        return STATUS_NAMES[self.status] if 0 <= self.status < len(STATUS_NAMES) else "interrupted"
+
+
+class Interrupted(FmuFault):
+    """The run was interrupted (Ctrl-C); handled like a fault: results kept, instances freed."""
+
+    def __init__(self, time):
+        MasterError.__init__(self, f"interrupted by the user at t={time:.9g}")
+        self.instance, self.call, self.time, self.status = "", "interrupted", time, -1
+        self.log, self.terminated = [], None

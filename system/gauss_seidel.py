@@ -1,0 +1,39 @@
+"""Fixed-step Gauss-Seidel: instances step one after another, each on its predecessors' new outputs.
+
+The order is explicit (`executionOrder`) or derived from the connection
+graph (`graph.gauss_seidel_order`: sources first; on a cycle, the first
+declared instance of it). Before its fmi2DoStep(t_k, m*h) an instance gets
+all its inputs from the stores, where the instances before it already put
+their values at t_{k+1} and the ones after it still hold t_k; right after it,
+its outputs are read. A final pass over the feedthrough instances makes the
+communication point consistent (outputs that depend on inputs set later).
+"""
+from system import graph
+from system.master import CallFailed, Master, get_outputs, set_inputs
+
+
+class GaussSeidel(Master):
+    """Gauss-Seidel (sequential) coupling; see the module docstring."""
+
+    def stepping_order(self):
+        names = self.description.executionOrder
+        if names is None:
+            edges = {}
+            for c in self.description.connections:
+                edges.setdefault(c.startElement, set()).add(c.endElement)
+            names = graph.gauss_seidel_order([i.name for i in self.instances], edges)
+        return [self.wiring.instances[n] for n in names]
+
+    def _step_impl(self, k):
+        t = self.t0 + k * self.h
+        for inst in self.schedule.stepping_at(k):
+            set_inputs(inst, inst.sets_ft)
+            set_inputs(inst, inst.sets_other)
+            status = inst.do_step(inst.slave.component, t, inst.step_size, 1)
+            if status > 1:
+                raise CallFailed(inst, "fmi2DoStep", status)
+            get_outputs(inst)
+        for inst in self.schedule.communicating_at(k + 1):
+            if inst.sets_ft:
+                set_inputs(inst, inst.sets_ft)
+                get_outputs(inst)
