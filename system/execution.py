@@ -15,7 +15,7 @@ from pathlib import Path
 from system import checks, plots, scenarios
 from system.algorithms import ALGORITHMS
 from system.errors import FmuFault, Interrupted
-from system.master import Recorder
+from system.master import FATAL, Recorder
 from system.results import ResultWriter, structured
 from system.runtime import default_session
 from system.wiring import Instance, build_wiring
@@ -76,7 +76,7 @@ def run(description, stop_time=None, step=None, algorithm=None, out_dir=None, se
         result, fault = _simulate(description, models, instances, out_dir, progress)
     finally:
         for inst in instances.values():
-            session.release(inst.slave)
+            session.release(inst.slave, fatal=inst.status == FATAL)
     _finish(description, result, out_dir)
     if fault is not None:
         fault.result = result

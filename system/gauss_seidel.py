@@ -7,6 +7,9 @@ all its inputs from the stores, where the instances before it already put
 their values at t_{k+1} and the ones after it still hold t_k; right after it,
 its outputs are read. A final pass over the feedthrough instances makes the
 communication point consistent (outputs that depend on inputs set later).
+Multi-rate: an instance with step multiple m > 1 publishes its outputs only
+at its own communication points t_{k+m}, never a future value at t_{k+1}, so
+only instances finishing at t_{k+1} see each other's new outputs.
 """
 from system import graph
 from system.master import CallFailed, Master, get_outputs, set_inputs
@@ -32,8 +35,9 @@ class GaussSeidel(Master):
             status = inst.do_step(inst.slave.component, t, inst.step_size, 1)
             if status > 1:
                 raise CallFailed(inst, "fmi2DoStep", status)
-            get_outputs(inst)
+            if inst.stepMultiple == 1:
+                get_outputs(inst)
         for inst in self.schedule.communicating_at(k + 1):
-            if inst.sets_ft:
+            if inst.sets_ft or inst.stepMultiple > 1:
                 set_inputs(inst, inst.sets_ft)
                 get_outputs(inst)

@@ -73,6 +73,7 @@ class Session:
     def __init__(self):
         self._root = Path(tempfile.mkdtemp(prefix="system-fmus-"))
         self._unpacked = {}
+        self._abandoned = []
         atexit.register(shutil.rmtree, self._root, True)  # also when close() is never called
 
     def unpack(self, path):
@@ -100,12 +101,20 @@ class Session:
             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance)
         slave.instanceName = instance
         log = InstanceLog(instance)
-        slave.instantiate(callbacks=log.callbacks, loggingOn=False)
+        slave.instantiate(callbacks=log.callbacks, loggingOn=True)
         slave.unpacked = unpacked
         return slave, log
 
-    def release(self, slave):
-        """Free the instance but keep the library loaded for the next run."""
+    def release(self, slave, fatal=False):
+        """Free the instance but keep the library loaded for the next run.
+
+        After fmi2Fatal FMI 2 allows no further call on any instance of the
+        FMU, so a fatal instance is neither freed nor reused; it is kept (with
+        its logger callback, which the FMU may still call) until exit.
+        """
+        if fatal:
+            self._abandoned.append(slave)
+            return
         try:
             slave.fmi2FreeInstance(slave.component)
         finally:
@@ -113,10 +122,13 @@ class Session:
             slave.unpacked.idle.append(slave)
 
     def close(self):
-        """Unload every library and delete the extracted files."""
+        """Forget the pooled slaves and delete the extracted files.
+
+        The shared libraries are not unloaded: a pythonfmu FMU leaves objects
+        in the process's interpreter whose code lives in its library, and
+        unloading it makes the next garbage collection crash.
+        """
         for unpacked in self._unpacked.values():
-            for slave in unpacked.idle:
-                slave.freeLibrary()
             unpacked.idle.clear()
         self._unpacked.clear()
         shutil.rmtree(self._root, ignore_errors=True)

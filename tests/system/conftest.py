@@ -1,0 +1,80 @@
+"""Session fixtures: tiny FMUs built once per test run, and a helper that writes TOML systems.
+
+The pythonfmu FMUs come from `fmus/tsys_*.py` (unique module names: all
+pythonfmu FMUs of a process share one interpreter and `sys.modules`), their
+model structure is completed by `system.modelstructure` (pythonfmu writes no
+dependencies, units or InitialUnknowns). `cintegrator` is compiled from C
+with gcc against the FMI 2 headers fmpy ships: a foreign FMU.
+"""
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path
+
+import fmpy
+import pytest
+
+from system.modelstructure import add_model_structure
+
+HERE = Path(__file__).resolve().parent
+SOURCES = HERE / "fmus"
+HEADERS = Path(fmpy.__file__).parent / "c-code"
+
+# script -> (key, output dependencies, units)
+PYTHON_FMUS = {
+    "tsys_gain.py": ("gain", {"y": ["u"]}, {}),
+    "tsys_integrator.py": ("integrator", {"x": []}, {"x0": "m", "u": "m/s", "x": "m"}),
+    "tsys_delay.py": ("delay", {"y": []}, {}),
+    "tsys_counter.py": ("counter", {"n": [], "even": []}, {}),
+    "tsys_fail.py": ("fail", {"t": []}, {}),
+}
+
+
+def build_python_fmus(folder):
+    """Build and post-process every pythonfmu test FMU into `folder`; returns {key: path}."""
+    from pythonfmu.builder import FmuBuilder
+    paths = {}
+    for script, (key, dependencies, units) in PYTHON_FMUS.items():
+        fmu = Path(FmuBuilder.build_FMU(SOURCES / script, dest=folder))
+        fmu = fmu if fmu.is_absolute() else Path(folder) / fmu
+        add_model_structure(fmu, dependencies, units)
+        paths[key] = fmu
+    return paths
+
+
+def build_c_fmu(folder):
+    """Compile tsys_cintegrator.c into an FMU in `folder`; None if there is no gcc."""
+    gcc = shutil.which("gcc")
+    if gcc is None:
+        return None
+    work = Path(folder) / "cintegrator"
+    (work / "binaries" / "linux64").mkdir(parents=True)
+    library = work / "binaries" / "linux64" / "tsys_cintegrator.so"
+    subprocess.run([gcc, "-shared", "-fPIC", "-O2", "-I", str(HEADERS), "-o", str(library),
+                    str(SOURCES / "tsys_cintegrator.c")], check=True, capture_output=True)
+    fmu = Path(folder) / "tsys_cintegrator.fmu"
+    with zipfile.ZipFile(fmu, "w") as archive:
+        archive.write(SOURCES / "tsys_cintegrator.xml", "modelDescription.xml")
+        archive.write(library, "binaries/linux64/tsys_cintegrator.so")
+    return fmu
+
+
+@pytest.fixture(scope="session")
+def fmus(tmp_path_factory):
+    """{key: path} of every test FMU; `cintegrator` is None without gcc."""
+    folder = tmp_path_factory.mktemp("fmus")
+    paths = build_python_fmus(folder)
+    paths["cintegrator"] = build_c_fmu(folder)
+    return paths
+
+
+@pytest.fixture
+def write_system(tmp_path, fmus):
+    """write_system(text) -> path of a TOML file; `{gain}` etc. in `text` become FMU paths."""
+    def write(text, name="system"):
+        path = tmp_path / f"{name}.toml"
+        for key, fmu in fmus.items():  # plain replacement: TOML inline tables keep single braces
+            text = text.replace("{" + key + "}", str(fmu))
+        path.write_text(text)
+        return path
+    return write

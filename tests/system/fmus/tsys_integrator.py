@@ -1,0 +1,22 @@
+"""Test FMU: explicit Euler integrator x(t+h) = x(t) + h*u(t), output x (no feedthrough)."""
+from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
+
+
+class TsysIntegrator(Fmi2Slave):
+    description = "x(t+h) = x(t) + h*u(t)"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.x0 = 0.0
+        self.u = 0.0
+        self.x = 0.0
+        self.register_variable(Real("x0", causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed))
+        self.register_variable(Real("u", causality=Fmi2Causality.input))
+        self.register_variable(Real("x", causality=Fmi2Causality.output))
+
+    def enter_initialization_mode(self):
+        self.x = self.x0
+
+    def do_step(self, current_time, step_size):
+        self.x = self.x + step_size * self.u
+        return True
