@@ -14,7 +14,7 @@ import shapely
 from shapely import affinity
 from shapely.geometry import LineString
 
-from components.geometry.domain import robot_domain, robot_hull, robot_pieces, swept_domain
+from components.geometry.domain import robot_hull, robot_pieces, swept_domain
 
 TOL = 1e-9          # m: coordinate noise after trig transforms is ~1e-15 m; clearances of interest are >= 1e-3 m
 START_STEP = 1e-6   # m: a touching start (Wang's point contact, sec. 3 (a)) is verified from alpha = 1 um on
@@ -165,7 +165,7 @@ def obstruction_clearance(object_geom, v, t, a, b, robot):
 def _sweep_length(pieces, object_geom, eta, extra):
     """A beyond which the robot moved by alpha eta (alpha >= A) is separated from the object along eta by >= extra."""
     p = np.vstack([_vertices(pc.geom) for pc in pieces])
-    return float(np.max(_vertices(object_geom) @ eta) - np.min(p @ eta) + extra)
+    return max(float(np.max(_vertices(object_geom) @ eta) - np.min(p @ eta)), 0.0) + extra
 
 
 def verify_direction(pieces, object_geom, eta):
