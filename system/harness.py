@@ -42,6 +42,7 @@ class FmuHarness:
         self.variables = {v.name: v for v in self.description.modelVariables}
         self._unzipped = extract(self.path)
         self.log = []
+        self._states = []
         self._callback = fmi2CallbackLoggerTYPE(self._record)   # keep a reference: C holds the pointer
         callbacks = fmi2CallbackFunctions()
         callbacks.logger = self._callback
@@ -127,7 +128,14 @@ class FmuHarness:
 
     # ------------------------------------------------------------------ state
     def get_state(self):
-        return self._call("fmi2GetFMUstate", self.fmu.getFMUState), self.time
+        """Save the FMU state (freed on `close`, or earlier with `free_state`)."""
+        handle = self._call("fmi2GetFMUstate", self.fmu.getFMUState)
+        self._states.append(handle)
+        return handle, self.time
+
+    def free_state(self, state):
+        self._states.remove(state[0])
+        self._call("fmi2FreeFMUstate", self.fmu.freeFMUState, state[0])
 
     def set_state(self, state):
         handle, self.time = state
@@ -138,12 +146,19 @@ class FmuHarness:
 
     def deserialize_state(self, serialized):
         data, time = serialized
-        return self._call("fmi2DeSerializeFMUstate", self.fmu.deserializeFMUState, data), time
+        handle = self._call("fmi2DeSerializeFMUstate", self.fmu.deserializeFMUState, data)
+        self._states.append(handle)
+        return handle, time
 
     # ------------------------------------------------------------------ lifetime
     def close(self):
         if self.fmu is None:
             return
+        # Free every saved state before the instance: with pythonfmu 0.7.0 a state left allocated when the
+        # library is unloaded was seen to corrupt the heap at process exit (about 1 run in 15).
+        for handle in self._states:
+            self.fmu.freeFMUState(handle)
+        self._states.clear()
         try:
             self.fmu.terminate()
         except FMICallException:
