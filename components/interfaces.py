@@ -142,7 +142,7 @@ def plant_parameters():
           Port("capture.speed", "m/s", "capture tolerance on each end-effector's speed relative to its grip point", 0.05),
           Port("capture.rate", "rad/s", "capture tolerance on each end-effector's angular rate relative to the object", 0.05)]
     p += initial_state_parameters()
-    p += [Port("integrator.method", None, "scipy.integrate method: 'DOP853', 'RK45' or 'Radau'", "DOP853", "String"),
+    p += [Port("integrator.method", None, "integrator (scipy.integrate.ode, Hairer's codes): 'DOP853' or 'DOPRI5'", "DOP853", "String"),
           Port("integrator.rtol", None, "relative tolerance of the integrator", 1e-10),
           Port("integrator.atol", None, "absolute tolerance of the integrator (SI units of each state)", 1e-12)]
     return tuple(p)

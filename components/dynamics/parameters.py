@@ -11,7 +11,7 @@ import numpy as np
 from components.errors import ConfigurationError
 from components.interfaces import ARMS, MAX_LINKS
 
-INTEGRATOR_METHODS = ("DOP853", "RK45", "Radau")
+INTEGRATOR_METHODS = ("DOP853", "DOPRI5")   # scipy.integrate.ode backends (Hairer), case-insensitive
 
 
 @dataclass(frozen=True)
@@ -151,9 +151,9 @@ def _initial(p, n):
 
 def _integrator(p):
     method = p["integrator.method"]
-    if method not in INTEGRATOR_METHODS:
+    if str(method).upper() not in INTEGRATOR_METHODS:
         raise ConfigurationError(f"integrator.method must be one of {', '.join(INTEGRATOR_METHODS)}, got {method!r}")
-    return Integrator(method, _positive(p, "integrator.rtol"), _positive(p, "integrator.atol"))
+    return Integrator(str(method).upper(), _positive(p, "integrator.rtol"), _positive(p, "integrator.atol"))
 
 
 def default_signals():

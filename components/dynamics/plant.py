@@ -10,7 +10,7 @@ restored state continues bit for bit.
 """
 import numpy as np
 import pinocchio as pin
-from scipy.integrate import DOP853, RK45, Radau
+from scipy.integrate import ode
 from scipy.optimize import least_squares
 
 from components.dynamics.closure import NO_OFFSET, Closure, hand_poses_in_grips, mass_weighted_correction
@@ -20,7 +20,7 @@ from components.dynamics.parameters import PlantParameters
 from components.errors import InconsistentStateError, IntegrationError, require_finite
 from components.interfaces import ARMS, plant_inputs
 
-INTEGRATORS = {"DOP853": DOP853, "RK45": RK45, "Radau": Radau}
+MAX_INTERNAL_STEPS = 100_000   # per communication step; more means the ODE is too stiff for an explicit method
 ACTUATION = tuple(p.name for p in plant_inputs() if p.kind == "Real")
 
 
@@ -33,7 +33,6 @@ class DualArmPlantModel:
         self.data = self.model.createData()
         self.nv = self.model.nv
         self.closure = None
-        self.h_next = None
         self._torque_names = tuple(tuple(f"arm{a}.tau{k}" for k in range(1, self.layout.n_links + 1)) for a in ARMS)
         self.x = np.concatenate(self._initial_state())
 
@@ -135,16 +134,17 @@ class DualArmPlantModel:
             return np.concatenate((x[nv:], self.acceleration(x[:nv], x[nv:], tau)))
 
         cfg = self.params.integrator
-        t_end = t + dt
-        first = min(self.h_next, t_end - t) if self.h_next else None   # t_end - t, not dt: scipy checks the bound exactly
-        solver = INTEGRATORS[cfg.method](rhs, t, self.x, t_end, rtol=cfg.rtol, atol=cfg.atol, first_step=first)
-        message = None
-        while solver.status == "running":
-            message = solver.step()
-        if solver.status != "finished":
-            raise IntegrationError(f"{cfg.method} stopped at t = {solver.t:.9g} s: {message}")
-        self.h_next = float(solver.h_abs) if solver.h_abs else None
-        return solver.y
+        # First try the whole communication step: the code's own estimate starts tiny when the state is at
+        # rest (86 evaluations instead of 13 for a resting robot), and a rejected try costs one step.
+        solver = ode(rhs).set_integrator(cfg.method.lower(), rtol=cfg.rtol, atol=cfg.atol, nsteps=MAX_INTERNAL_STEPS,
+                                         first_step=dt)
+        solver.set_initial_value(self.x, t)
+        x = solver.integrate(t + dt)
+        if not solver.successful():
+            raise IntegrationError(f"{cfg.method} failed between t = {t:.9g} s and {t + dt:.9g} s "
+                                   f"(return code {solver.get_return_code()}); reduce the communication step "
+                                   f"or loosen integrator.rtol / integrator.atol")
+        return x
 
     # ------------------------------------------------------------------ block protocol
     def step(self, signals, t, dt):
@@ -161,11 +161,10 @@ class DualArmPlantModel:
         return plant_outputs(self, self.generalized_forces(signals))
 
     def get_state(self):
-        return {"x": self.x.tolist(), "h_next": self.h_next,
+        return {"x": self.x.tolist(),
                 "offsets": None if self.closure is None else [list(o) for o in self.closure.offsets]}
 
     def set_state(self, state):
         self.x = np.array(state["x"], dtype=float)
-        self.h_next = state["h_next"]
         offsets = state["offsets"]
         self.closure = None if offsets is None else Closure(self.model, self.layout, self.params.object.grips, offsets)
