@@ -130,20 +130,21 @@ def _arm_sweep_B(geometry, arm, eps_bar):
     about the elbow, so they sweep the arc of elbows dilated by r (a Minkowski
     sum). For N = 2 the only points of that dilation link 2 cannot reach are
     those of the folded wedge |q2| > pi - eps_bar, within r eps_bar of link 1.
-    Without an interval (shoulder off the base outline) q1 is unrestricted.
+    Without an interval (shoulder off the base outline, or (C1) failing so that no
+    q1 is admissible) q1 is unrestricted, so Gamma still bounds the robot.
     """
     lengths = geometry.lengths[arm - 1]
     l1, r = lengths[0], sum(lengths[1:])
     o = geometry.mounts[arm - 1]
     bounds = shoulder_interval(geometry, arm, eps_bar)
     if bounds is None or bounds[0] >= bounds[1]:
-        lo, hi = (0.0, 2 * pi) if bounds is None else (bounds[0], bounds[0])
+        lo, hi = 0.0, 2 * pi  # nothing admissible, or (C2) undefined: the whole reach disk (outer bound)
     else:
         lo, hi = bounds
-    sector = Polygon(np.vstack((o, _arc(o, l1, lo, hi)))) if hi > lo else Point(o)
+    sector = Polygon(np.vstack((o, _arc(o, l1, lo, hi))))
     if r <= 0:
         return sector, 0.0
-    elbows = LineString(_arc(o, l1, lo, hi)) if hi > lo else Point(np.add(o, l1 * np.array([cos(lo), np.sin(lo)])))
+    elbows = LineString(_arc(o, l1, lo, hi))
     # The pushed-out arc lies within l1 (1/cos(step/2) - 1) of the true arc: dilate by that much more.
     push = l1 * (1 / cos(ARC_STEP / 2) - 1)
     reach = sound_buffer(elbows, r + push)
@@ -186,6 +187,14 @@ def swept_domain(geometry, state, eps_bar, include_base_rotation=True):
     body = swept_domain_B(geometry, float(eps_bar), bool(include_base_rotation))
     c, s = cos(state.theta), np.sin(state.theta)
     return SweptDomain(affinity.affine_transform(body.polygon, [c, -s, s, c, state.x, state.y]), body.error)
+
+
+def clearance(geometry, state, object_geom, eps_bar, include_base_rotation=True):
+    """dist(Gamma(r_co), Sigma_O), the left side of eq. (5), at the base pose of `state` (m).
+
+    A lower bound of the true value (Gamma is an outer approximation); 0 when they meet.
+    """
+    return distance(swept_domain(geometry, state, eps_bar, include_base_rotation).polygon, object_geom)
 
 
 def self_contacts(geometry, state):

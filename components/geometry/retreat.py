@@ -19,6 +19,8 @@ from components.geometry.domain import robot_hull, robot_pieces, swept_domain
 TOL = 1e-9          # m: coordinate noise after trig transforms is ~1e-15 m; clearances of interest are >= 1e-3 m
 START_STEP = 1e-6   # m: a touching start (Wang's point contact, sec. 3 (a)) is verified from alpha = 1 um on
 N_SAMPLES = 200     # alpha samples of the cross-check in `verify_direction`
+TRACE_TOL = 1e-7    # m: eq. (5) is met to 0.1 um, far below any clearance eps_A of interest
+TRACE_MAX_STEPS = 5000
 
 
 @dataclass(frozen=True)
@@ -270,14 +272,15 @@ def find_direction(geometry, state, object_geom, settings):
     return RetreatPlan(case, tuple(float(c) for c in eta), edge, None, (), margin, note)
 
 
-def retreat_distance(geometry, state, object_geom, eta, settings, tol=1e-7, max_iter=5000):
+def retreat_distance(geometry, state, object_geom, eta, settings):
     """alpha*: how far along eta the base must move until eq. (5), dist(Gamma(r*), Sigma_O) >= eps_A.
 
     f(alpha) = dist(Gamma + alpha eta, Sigma_O) is 1-Lipschitz in alpha. Start at
     A, where the projections on eta are eps_A apart (so f >= eps_A beyond), and
     step down by f - eps_A ("sphere tracing"): f >= eps_A holds on every step
     taken, so the returned alpha* has f >= eps_A for *all* alpha >= alpha*, with
-    no convexity assumed. It stops when f - eps_A < tol (m) or at alpha = 0. Gamma
+    no convexity assumed. It stops when f - eps_A < TRACE_TOL or at alpha = 0 (or,
+    still on the safe side, after TRACE_MAX_STEPS where f grazes eps_A). Gamma
     is an outer approximation (`swept_domain`), so alpha* errs on the safe side.
     Returns (alpha*, f(alpha*)).
     """
@@ -285,9 +288,9 @@ def retreat_distance(geometry, state, object_geom, eta, settings, tol=1e-7, max_
     gamma = swept_domain(geometry, state, settings.eps_bar, settings.include_base_rotation).polygon
     alpha = settings.eps_A + float(np.max(_vertices(object_geom) @ eta) - np.min(_vertices(gamma) @ eta))
     alpha = max(alpha, 0.0)
-    for _ in range(max_iter):
+    for _ in range(TRACE_MAX_STEPS):
         f = float(shapely.distance(gamma, affinity.translate(object_geom, *(-alpha * eta))))
-        if f - settings.eps_A < tol or alpha <= 0.0:
+        if f - settings.eps_A < TRACE_TOL or alpha <= 0.0:
             return alpha, f
         alpha = max(alpha - (f - settings.eps_A), 0.0)
     return alpha, f

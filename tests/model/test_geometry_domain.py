@@ -158,3 +158,35 @@ def test_self_contacts_names_the_members():
     st = RobotState(0.0, 0.0, 0.0, ((0.6, -0.4), (pi - 0.6, 0.4)))
     assert self_contacts(W, st) == (("arm1.link2", "arm2.link2"),)
     assert self_contacts(W, RobotState(0.0, 0.0, 0.0, UP)) == ()
+
+
+@pytest.mark.parametrize("field, value, culprit", [("lengths", ((0.8, -0.4), (0.8, 0.4)), "arm1.link2.length"),
+                                                   ("width", 0.0, "base.width"),
+                                                   ("height", float("nan"), "base.height")])
+def test_bad_robot_geometry_names_the_parameter(field, value, culprit):
+    kwargs = dict(width=2.0, height=0.5, rect_center=(0, 0), mounts=W.mounts, lengths=W.lengths)
+    kwargs[field] = value
+    with pytest.raises(ConfigurationError, match=culprit.replace(".", r"\.")):
+        RobotGeometry(**kwargs)
+
+
+def test_clearance_of_gamma_by_hand():
+    # Gamma with base rotation is the disk of radius R about the centroid; object 3 m to the right.
+    from components.geometry import clearance
+    radius = hypot(1.0, 0.25) + 1.2
+    obj = box(3.0, -0.1, 3.2, 0.1)
+    gamma = swept_domain(W, RobotState(0.0, 0.0, 0.0, UP), EPS_BAR, True)
+    c = clearance(W, RobotState(0.0, 0.0, 0.0, UP), obj, EPS_BAR)
+    assert 3.0 - radius - gamma.error <= c <= 3.0 - radius  # a lower bound, short by at most the error
+
+
+def test_gamma_covers_an_inadmissible_robot_with_its_reach_disk():
+    # Plant defaults (Zhao): three 1 m links violate (C1), so no q1 is admissible; Gamma falls back to
+    # the whole reach disk and still contains the robot in any configuration.
+    p = {port.name: port.start for port in plant_parameters()}
+    g = RobotGeometry.from_parameters(p)
+    gamma = swept_domain(g, RobotState(0.0, 0.0, 0.0, ((0,) * 3,) * 2), EPS_BAR, False).polygon
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        q = tuple(tuple(rng.uniform(-pi, pi, 3)) for _ in range(2))
+        assert gamma.buffer(1e-9).covers(robot_domain(g, RobotState(0.0, 0.0, 0.0, q)))
