@@ -219,7 +219,14 @@ def case1_direction(pieces, hull, object_geom):
 
 
 def case2_direction(pieces, hull, object_geom, settings):
-    """Case 2: an exit edge E and v with P_v(Sigma_O n co(Sigma_R)) in int(E), eq. (6); eta = -v."""
+    """Case 2: an exit edge E and v with P_v(Sigma_O n co(Sigma_R)) in int(E), eq. (6); eta = -v.
+
+    The OCR text says the exit edge has "E n Sigma_O = empty"; in case 2 the
+    object pokes out of the hull, so through the exit edge of Fig. 4b it meets E.
+    No condition on E n Sigma_O is imposed: every exit edge is tried with (6),
+    and the swept-volume check decides (the paper adds no obstruction condition
+    like (8) in this case, so (6) alone does not guarantee a free path).
+    """
     robot = shapely.union_all([p.geom for p in pieces])
     inside = _vertices(shapely.intersection(object_geom, hull))
     cands = []
@@ -274,6 +281,10 @@ def find_direction(geometry, state, object_geom, settings):
 
 def retreat_distance(geometry, state, object_geom, eta, settings):
     """alpha*: how far along eta the base must move until eq. (5), dist(Gamma(r*), Sigma_O) >= eps_A.
+
+    Eq. (5) reads "= eps_A" (move until the clearance is reached) while the
+    problem statement before it asks "> eps_A"; here the first alpha* beyond which
+    the clearance stays >= eps_A. (The OCR also prints Gamma(r_co) as Sigma_CO.)
 
     f(alpha) = dist(Gamma + alpha eta, Sigma_O) is 1-Lipschitz in alpha. Start at
     A, where the projections on eta are eps_A apart (so f >= eps_A beyond), and

@@ -218,3 +218,19 @@ def test_retreat_distance_with_joint_only_gamma_by_hand():
     gamma = swept_domain(W, UP, S.eps_bar, False).polygon
     for a in np.linspace(alpha, alpha + 3.0, 61):  # eq. (5) holds all the way beyond alpha*
         assert shapely.distance(gamma, affinity.translate(obj, 0.0, a)) >= 1.0 - 1e-7  # = sphere-tracing tol
+
+
+@pytest.mark.parametrize("state, obj", [(UP, box(-0.2, 1.2, 0.2, 1.6)), (UP, box(-0.2, 0.6, 0.2, 1.0)),
+                                        (HOOK, box(-0.75, 0.6, 0.75, 0.9))], ids=["case2", "case3", "case4"])
+def test_plan_is_invariant_under_a_rigid_motion_of_the_scene(state, obj):
+    # Move base and object together by X = (x 1.5, y -0.7, theta pi/3): the plan must move with them.
+    x, y, th = 1.5, -0.7, pi / 3
+    moved_obj = affinity.translate(affinity.rotate(obj, th, origin=(0, 0), use_radians=True), x, y)
+    moved = RobotState(x, y, th, state.q)
+    a, b = plan_retreat(W, state, obj, S), plan_retreat(W, moved, moved_obj, S)
+    c, s = np.cos(th), np.sin(th)
+    assert (b.case, len(b.joint_setpoints)) == (a.case, len(a.joint_setpoints))
+    # Rotated coordinates carry ~1e-15 m of rounding; near-ties between sampled directions could then
+    # flip, so directions agree to one sampling step and distances to the Gamma drawing error.
+    assert _angle(b.direction, np.array([[c, -s], [s, c]]) @ a.direction) <= ANGLE_STEP + 1e-9
+    assert b.distance == pytest.approx(a.distance, abs=swept_domain(W, UP, S.eps_bar, True).error + 1e-6)
