@@ -2,6 +2,9 @@
 
     python build.py [--dest fmus] [NAME ...]
 
+It also compiles the C FMUs of `components/foreign/` with the system's C
+compiler (skipped, with a message, where none is found).
+
 pythonfmu 0.7.0 writes no units, no output dependencies and no
 ModelStructure/InitialUnknowns (so `fmpy.validation.validate_fmu` refuses
 its FMUs). This script rewrites each modelDescription.xml from the same port
@@ -14,12 +17,16 @@ differ only in the GUID and the generation date, and fails if any FMU does
 not pass `validate_fmu`.
 """
 import argparse
+import datetime
 import importlib
 import inspect
 import pkgutil
+import shutil
+import subprocess
 import sys
 import tempfile
 import time
+import uuid
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
@@ -27,6 +34,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent
 sys.path.insert(0, str(ROOT))
 
+from components.foreign import FOREIGN_FMUS  # noqa: E402
 from components.fmu.bundle import source_digest  # noqa: E402
 from components.fmu.ports import BlockSlave  # noqa: E402
 
@@ -149,6 +157,56 @@ def repack(source, target, rewrite_description):
             dst.writestr(info, data)
 
 
+def c_compiler():
+    return shutil.which("cc") or shutil.which("gcc")
+
+
+def build_foreign(spec, dest, compiler):
+    """Compile a C FMU of components/foreign against fmpy's FMI 2 headers and write its modelDescription."""
+    import fmpy
+    if sys.platform != "linux":
+        raise RuntimeError(f"{spec.name}: build.py compiles C FMUs for linux64 only")
+    with tempfile.TemporaryDirectory(prefix="dualarm_build_") as tmp:
+        library = Path(tmp) / f"{spec.name}.so"
+        command = [compiler, "-std=c99", "-O2", "-Wall", "-shared", "-fPIC", "-I", str(Path(fmpy.__file__).parent / "c-code"),
+                   "-o", str(library), str(spec.source), "-lm"]
+        done = subprocess.run(command, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise RuntimeError(f"{spec.name}: {' '.join(command)} failed:\n{done.stderr}")
+        target = Path(dest) / f"{spec.name}.fmu"
+        with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as archive:
+            for name, data in sorted({"modelDescription.xml": complete_model_description(foreign_description(spec), spec),
+                                      f"binaries/linux64/{spec.name}.so": library.read_bytes(),
+                                      f"sources/{spec.source.name}": spec.source.read_bytes()}.items()):
+                info = zipfile.ZipInfo(name, FIXED_DATE)
+                info.compress_type, info.external_attr = zipfile.ZIP_DEFLATED, 0o644 << 16
+                archive.writestr(info, data)
+    return target
+
+
+def foreign_description(spec):
+    """The raw modelDescription of a C FMU: its variables in value-reference order (outputs, then parameters)."""
+    root = ET.Element("fmiModelDescription", fmiVersion="2.0", modelName=spec.name, guid=f"{{{uuid.uuid4()}}}",
+                      description=spec.description, generationTool="dualarm-fmi build.py (C, FMI 2 headers of fmpy)",
+                      generationDateAndTime=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+                      variableNamingConvention="structured")
+    ET.SubElement(root, "CoSimulation", modelIdentifier=spec.name, canHandleVariableCommunicationStepSize="true",
+                  canBeInstantiatedOnlyOncePerProcess="false", canGetAndSetFMUstate="false",
+                  canSerializeFMUstate="false", needsExecutionTool="false")
+    ET.SubElement(root, "DefaultExperiment", startTime="0.0", stopTime="10.0", stepSize="0.01")
+    variables = ET.SubElement(root, "ModelVariables")
+    for reference, (causality, port) in enumerate([("output", p) for p in spec.outputs] +
+                                                  [("parameter", p) for p in spec.parameters]):
+        attrib = {"name": port.name, "valueReference": str(reference), "causality": causality,
+                  "description": port.description}
+        attrib.update({"variability": "continuous", "initial": "calculated"} if causality == "output" else
+                      {"variability": "fixed", "initial": "exact"})
+        var = ET.SubElement(variables, "ScalarVariable", attrib)
+        ET.SubElement(var, "Real", {} if causality == "output" else {"start": repr(float(port.start))})
+    ET.SubElement(root, "ModelStructure")
+    return ET.tostring(root, encoding="UTF-8")
+
+
 def validate(path):
     from fmpy.validation import validate_fmu
     return validate_fmu(str(path))
@@ -156,18 +214,23 @@ def validate(path):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("names", nargs="*", help="FMU class names to build (default: all)")
+    parser.add_argument("names", nargs="*", help="FMU names to build (default: all)")
     parser.add_argument("--dest", default=str(ROOT / "fmus"), help="output folder (default: fmus/)")
     args = parser.parse_args(argv)
     classes = fmu_classes()
-    unknown = sorted(set(args.names) - set(classes))
+    foreign = {spec.name: spec for spec in FOREIGN_FMUS}
+    unknown = sorted(set(args.names) - set(classes) - set(foreign))
     if unknown:
-        parser.error(f"unknown FMU {', '.join(unknown)}; known: {', '.join(sorted(classes))}")
+        parser.error(f"unknown FMU {', '.join(unknown)}; known: {', '.join(sorted(classes) + sorted(foreign))}")
     Path(args.dest).mkdir(parents=True, exist_ok=True)
     failed = False
-    for name in args.names or sorted(classes):
+    compiler = c_compiler()
+    for name in args.names or sorted(classes) + sorted(foreign):
         started = time.perf_counter()
-        path = build_one(classes[name], args.dest)
+        if name in foreign and compiler is None:
+            print(f"{name}: skipped, no C compiler (cc or gcc) on PATH")
+            continue
+        path = build_foreign(foreign[name], args.dest, compiler) if name in foreign else build_one(classes[name], args.dest)
         problems = validate(path)
         status = "ok" if not problems else f"{len(problems)} validation problem(s)"
         print(f"{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}  {status}  "
