@@ -8,8 +8,10 @@ co-simulations in one worker process keeps one `Session`.
 """
 import atexit
 import ctypes
+import importlib
 import logging
 import shutil
+import sys
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -100,6 +102,7 @@ class Session:
             guid=md.guid, unzipDirectory=unpacked.directory,
             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance)
         slave.instanceName = instance
+        _keep_entry_module(unpacked.directory)
         log = InstanceLog(instance)
         slave.instantiate(callbacks=log.callbacks, loggingOn=True)
         slave.unpacked = unpacked
@@ -138,6 +141,33 @@ class Session:
 
     def __exit__(self, *exc):
         self.close()
+
+
+def _keep_entry_module(directory):
+    """Work around pythonfmu 0.7.0 over-releasing its entry module's namespace.
+
+    Its export library's `findClass`, run by every fmi2Instantiate, calls
+    Py_DECREF on the borrowed result of PyModule_GetDict. Without a
+    compensating reference the second instantiation of a pythonfmu FMU in a
+    process fails or crashes (measured on fmus/DualArmPlant.fmu: the namespace
+    refcount is 1 after the first fmi2Instantiate). So: import the entry
+    module the way pythonfmu does (resources appended to sys.path) and add one
+    raw reference before each instantiation, which that call consumes. Not a
+    Python-level reference: releasing it at exit would free the namespace
+    under the module. FMUs without resources/slavemodule.txt are untouched.
+    """
+    marker = Path(directory) / "resources" / "slavemodule.txt"
+    if not marker.is_file():
+        return
+    name = marker.read_text().strip()
+    if name not in sys.modules:
+        resources = str(marker.parent)
+        sys.path.append(resources)
+        try:
+            importlib.import_module(name)
+        finally:
+            sys.path.remove(resources)
+    ctypes.pythonapi.Py_IncRef(ctypes.py_object(sys.modules[name].__dict__))
 
 
 _default = None
