@@ -197,3 +197,96 @@ def plant_port(name):
         if p.name == name:
             return p
     raise KeyError(name)
+
+
+# ----------------------------------------------------------------------------- coordinated controller (Zhao et al.)
+def coordinated_state_inputs():
+    """Plant outputs the control law reads as the system's state (under the plant's names)."""
+    twist = ("x", "y", "theta", "vx", "vy", "omega")
+    names = [f"base.{c}" for c in twist]
+    names += [f"arm{a}.{v}{k}" for a in ARMS for v in ("q", "qd") for k in range(1, MAX_LINKS + 1)]
+    names += [f"object.{c}" for c in twist]
+    return tuple(as_inputs(plant_port(n) for n in names))
+
+
+def coordinated_wrench_inputs():
+    """Measured grip wrenches (plant outputs `wrench{1,2}.*`): they feed only the internal-force integral."""
+    return tuple(as_inputs(plant_port(f"wrench{a}.{c}") for a in ARMS for c in ("fx", "fy", "mz")))
+
+
+def coordinated_inputs():
+    return coordinated_state_inputs() + coordinated_wrench_inputs() + as_inputs(desired_motion())
+
+
+_POSE = ("base.x", "base.y", "base.theta", "object.x", "object.y", "object.theta")
+
+
+def coordinated_outputs():
+    """Joint torques (direct feedthrough of the state and desired motion, not of the wrenches) and diagnostics."""
+    state = tuple(p.name for p in coordinated_state_inputs())
+    desired = tuple(p.name for p in desired_motion())
+    poses = _POSE + tuple(f"arm{a}.q{k}" for a in ARMS for k in range(1, MAX_LINKS + 1))
+    wrench = tuple(p.name for p in coordinated_wrench_inputs())
+    ports = [_out(f"arm{a}.tau{k}", "N.m", f"joint torque of arm {a}, joint {k}: tau_p + tau_i of Zhao et al. (18)"
+                  " (0 beyond n_links)", state + desired) for a in ARMS for k in range(1, MAX_LINKS + 1)]
+    for a in ARMS:
+        for c, unit in (("fx", "N"), ("fy", "N"), ("mz", "N.m")):
+            ports.append(_out(f"internal{a}.{c}", unit, f"internal (null-space, eq. 14) part of the measured wrench of "
+                              f"end-effector {a}, {c}", wrench + ("object.theta",)))
+            ports.append(_out(f"internal_cmd{a}.{c}", unit, f"commanded internal force of end-effector {a}, {c}: "
+                              "null-space projection of F_I^d + Ki z (eq. 20)", ("object.theta",)))
+    ports += [_out(f"command.{c}", u, f"commanded object {what} (servo acceleration of eq. 19)",
+                   ("object.x", "object.y", "object.theta", "object.vx", "object.vy", "object.omega") + desired)
+              for c, u, what in (("ax", "m/s2", "x acceleration"), ("ay", "m/s2", "y acceleration"),
+                                 ("alpha", "rad/s2", "angular acceleration"))]
+    ports += [_out("condition.Je", None, "condition number of the generalized Jacobian J_e (eq. 11)", poses),
+              _out("condition.grasp", None, "condition number of the grasp matrix J_ce (eq. 15); a constant of the grips"),
+              _out("singular", None, "condition number above condition.max: torques are 0 and the next step fails",
+                   poses, kind="Boolean", start=False)]
+    return tuple(ports)
+
+
+NOMINAL_MODEL_PREFIXES = ("n_links", "base.mass", "base.inertia", "base.mount", "arm", "object.mass", "object.inertia",
+                          "object.grip")
+
+
+def coordinated_model_parameters():
+    """The controller's own nominal model: the plant's physical parameters, same names and defaults (Zhao et al.)."""
+    return tuple(p for p in plant_parameters() if p.name.startswith(NOMINAL_MODEL_PREFIXES) and not p.name.endswith("_0"))
+
+
+def coordinated_parameters():
+    """Nominal model, gains, desired and initial internal force, singularity limit; defaults = Zhao et al. sec. 4."""
+    p = list(coordinated_model_parameters())
+    p += [Port("gain.kp", None, "position gain Kp, 1/s2 (Kp E3 of eq. 19)", 100.0),
+          Port("gain.kv", "1/s", "velocity gain Kv (Kv E3 of eq. 19)", 6.7),
+          Port("gain.ki", "1/s", "internal-force integral gain Ki (Ki E of eq. 20)", 1.2)]
+    for a, fx0 in zip(ARMS, (5.0, -5.0)):
+        for c, unit in (("fx", "N"), ("fy", "N"), ("mz", "N.m")):
+            p.append(Port(f"internal.desired{a}.{c}", unit, f"desired internal force F_I^d of end-effector {a}, {c} "
+                          "(projected on the null space of J_ce^T)", 0.0))
+            p.append(Port(f"internal.initial{a}.{c}", unit, f"initial commanded internal force F_I(0) of end-effector {a}, "
+                          f"{c}: sets z(0) = (F_I(0) - F_I^d) / Ki", fx0 if c == "fx" else 0.0))
+    p.append(Port("condition.max", None, "largest condition number of J_e and J_ce accepted before the step fails "
+                  "with SingularConfiguration", 1e4))
+    return tuple(p)
+
+
+# ----------------------------------------------------------------------------- object trajectory
+TRAJECTORY_AXES = (("x", "m", 1.5, 0.2), ("y", "m", 1.0, 0.2), ("theta", "rad", 0.0, 0.05))
+
+
+def trajectory_parameters():
+    """X_d(t) = centre + amplitude cos(frequency t + phase) per axis; defaults = Zhao et al. sec. 4."""
+    p = []
+    for axis, unit, centre, amplitude in TRAJECTORY_AXES:
+        p += [Port(f"{axis}.centre", unit, f"centre of the desired object {axis}", centre),
+              Port(f"{axis}.amplitude", unit, f"amplitude of the desired object {axis}", amplitude),
+              Port(f"{axis}.frequency", "rad/s", f"angular frequency of the desired object {axis}", 2.0),
+              Port(f"{axis}.phase", "rad", f"phase of the desired object {axis} at t = 0", 0.0)]
+    return tuple(p)
+
+
+def trajectory_outputs():
+    """`xd.*` at the FMU's current time: a function of time only (no inputs, no feedthrough)."""
+    return as_outputs(desired_motion())

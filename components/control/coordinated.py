@@ -1,0 +1,182 @@
+"""Zhao et al.'s coordinated control of a held object by a free-floating dual-arm robot (plain Python, no FMI).
+
+tau = tau_p + tau_i (eq. 18): tau_p = A_c (X_d-ddot + K_v e-dot + K_p e) + B_c
+(eq. 19) moves the object, tau_i = J^T P_N (F_I^d + K_i z) (eq. 20) sets the
+internal force, z-dot = F_I^d - F_I with F_I the internal part of the measured
+grip wrenches (eq. 14). A_c, B_c (eq. 17) come from the controller's own
+nominal model (`nominal.NominalModel`) through eqs. (9)-(16) (`zhao`).
+
+Timing (the block protocol of `components.fmu.ports`): the torque is a direct
+feedthrough of the measured state and desired motion at t_k; `step` then
+advances z over [t_k, t_k+1) with the wrenches measured at t_k (forward
+Euler, the paper's sampled integral). The wrenches never reach the torque
+within the same instant, so the controller-plant loop has no algebraic loop.
+
+A singular configuration (condition number of J_e or J_ce above
+`condition.max`) makes the torque outputs 0 and flags `singular`; the next
+`step` raises `SingularConfiguration` with the time and the condition
+number (an FMU reports it as fmi2Discard with that message), rather than
+failing inside an output read.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from components.control import zhao
+from components.control.nominal import NominalModel
+from components.control.parameters import CoordinatedParameters
+from components.errors import SingularConfiguration, require_finite
+from components.interfaces import ARMS, MAX_LINKS, coordinated_state_inputs, coordinated_wrench_inputs, desired_motion
+
+STATE = tuple(p.name for p in coordinated_state_inputs())
+WRENCHES = tuple(p.name for p in coordinated_wrench_inputs())
+DESIRED = tuple(p.name for p in desired_motion())
+_TWIST = ("x", "y", "theta", "vx", "vy", "omega")
+
+
+@dataclass(frozen=True)
+class LawTerms:
+    """What the law needs from the measured state: eqs. (9)-(17) evaluated once per state.
+
+    A_c : (2N, 3), B_c : (2N,) of eq. (17), or None when singular; J : (6, 2N) of eq. (12);
+    P_N : (6, 6) of eq. (14); cond_Je, cond_grasp : condition numbers of J_e and J_ce.
+    """
+    A_c: np.ndarray | None
+    B_c: np.ndarray | None
+    J: np.ndarray
+    P_N: np.ndarray
+    cond_Je: float
+    cond_grasp: float
+
+    @property
+    def singular(self):
+        return self.A_c is None
+
+
+def law_terms(terms, cond_grasp, condition_max):
+    """Compose eqs. (9)-(17) from one state's `nominal.RigidBodyTerms`; `LawTerms`.
+
+    cond_grasp : condition number of J_ce, a constant of the grip geometry (J_ce only turns with the object).
+    """
+    nr = terms.J_h.shape[1]
+    J_ce = zhao.grasp_matrix(terms.r)
+    J_c = zhao.hand_to_object_map(terms.r)
+    J_e = zhao.generalized_jacobian(terms.J_h, zhao.base_velocity_map(terms.P, terms.J_h, J_c))
+    J_e_inv, cond_Je = zhao.inverse_and_condition(J_e)
+    reduced = zhao.reduced_dynamics(terms.H, terms.n, terms.J_h)
+    J_ce_T_pinv, P_N = zhao.force_decomposition(J_ce)
+    if max(cond_Je, cond_grasp) > condition_max:
+        return LawTerms(None, None, reduced.J, P_N, cond_Je, cond_grasp)
+    omega_c = terms.v[-1]
+    J_c_dot = zhao.hand_to_object_map_rate(terms.r, omega_c, terms.J_h @ terms.v[:nr])
+    J_e_dot_qd = zhao.generalized_jacobian_rate(terms.P, terms.P_dot_v, terms.J_h, terms.J_h_dot_v, J_c, J_c_dot)
+    b_chain = zhao.grasp_matrix_rate(terms.r, omega_c) - J_e_dot_qd
+    A_c, B_c = zhao.combined_dynamics(reduced, J_e_inv, J_ce, J_ce_T_pinv, zhao.ObjectDynamics(terms.M_c, terms.C_c),
+                                      b_chain)
+    return LawTerms(A_c, B_c, reduced.J, P_N, cond_Je, cond_grasp)
+
+
+def grasp_condition(target):
+    """Condition number of J_ce for the grip points of `target` (parameters.TargetObject), at any object attitude."""
+    r = np.array([g[:2] for g in target.grips])
+    return zhao.inverse_and_condition(zhao.grasp_matrix(r))[1]
+
+
+class CoordinatedControl:
+    """The coordinated controller block: state z (6,), the internal-force integral of eq. (20)."""
+
+    def __init__(self, params):
+        self.params = params
+        self.nominal = NominalModel(params.robot, params.object)
+        self.n_links = self.nominal.layout.n_links
+        self.z = params.z0
+        self.F_I_d = np.array(params.F_I_d)
+        self.cond_grasp = grasp_condition(params.object)
+        self._cached = (None, None)
+
+    @classmethod
+    def from_parameters(cls, signals):
+        return cls(CoordinatedParameters.from_signals(signals))
+
+    # ------------------------------------------------------------------ evaluation
+    def state(self, signals):
+        """Generalized coordinates and velocities (q, v) of the nominal model from the measured plant outputs."""
+        n, pack = self.n_links, self.nominal.configuration
+        joints = [[signals[f"arm{a}.{kind}{k}"] for a in ARMS for k in range(1, n + 1)] for kind in ("q", "qd")]
+        base = [signals[f"base.{c}"] for c in _TWIST]
+        obj = [signals[f"object.{c}"] for c in _TWIST]
+        return pack(base[:3], joints[0], obj[:3]), pack(base[3:], joints[1], obj[3:])
+
+    def law(self, signals):
+        """`LawTerms` at the measured state, evaluated once per distinct state."""
+        key = tuple(signals[n] for n in STATE)
+        if self._cached[0] != key:
+            self._cached = (key, law_terms(self.nominal.terms(*self.state(signals)), self.cond_grasp,
+                                                self.params.condition_max))
+        return self._cached[1]
+
+    def closed_chain_velocity(self, q, X_c_dot):
+        """Generalized velocity of the nominal model moving the object at X_c_dot with zero total momentum.
+
+        q : (nr + 3,) configuration on the closed chain; X_c_dot : (3,). Joint rates from
+        eq. (15), q-dot = J_e^-1 J_ce X_c-dot, base twist from eq. (9), V_0 = J_s q-dot.
+        Returns v : (nr + 3,) (e.g. a consistent initial state for a plant).
+        """
+        terms = self.nominal.terms(q, np.zeros_like(q))
+        J_c = zhao.hand_to_object_map(terms.r)
+        J_s = zhao.base_velocity_map(terms.P, terms.J_h, J_c)
+        J_e_inv, _ = zhao.inverse_and_condition(zhao.generalized_jacobian(terms.J_h, J_s))
+        q_dot = J_e_inv @ zhao.grasp_matrix(terms.r) @ X_c_dot
+        return np.concatenate((J_s @ q_dot, q_dot, X_c_dot))
+
+    def commanded_acceleration(self, signals):
+        """Servo acceleration of eq. (19) from the desired motion and the measured object motion, (3,)."""
+        X, V = (np.array([signals[f"object.{c}"] for c in cs]) for cs in (_TWIST[:3], _TWIST[3:]))
+        X_d, V_d, A_d = (np.array([signals[n] for n in DESIRED[i:i + 3]]) for i in (0, 3, 6))
+        return zhao.servo_acceleration(X_d, V_d, A_d, X, V, (self.params.gains.kp, self.params.gains.kv))
+
+    def torque(self, law, acceleration):
+        """tau = tau_p + tau_i (eq. 18), (2N,); zero when singular."""
+        if law.singular:
+            return np.zeros(2 * self.n_links)
+        tau_i = zhao.internal_force_torque(law.J, law.P_N, self.F_I_d, self.params.gains.ki, self.z)
+        return zhao.position_torque(law.A_c, law.B_c, acceleration) + tau_i
+
+    # ------------------------------------------------------------------ block protocol
+    def outputs(self, signals):
+        law = self.law(signals)
+        acceleration = self.commanded_acceleration(signals)
+        tau = self.torque(law, acceleration)
+        F_I = law.P_N @ np.array([signals[n] for n in WRENCHES])
+        F_cmd = law.P_N @ (self.F_I_d + self.params.gains.ki * self.z)
+        return _outputs(tau.reshape(2, self.n_links), F_I, F_cmd, acceleration, law)
+
+    def step(self, signals, t, dt):
+        require_finite(signals, STATE + WRENCHES + DESIRED)
+        law = self.law(signals)
+        if law.singular:
+            raise SingularConfiguration(
+                f"condition number of J_e {law.cond_Je:.3g}, of J_ce {law.cond_grasp:.3g}, above condition.max = "
+                f"{self.params.condition_max:g} at t = {t:.9g} s: the arms are at a singular configuration of the "
+                "closed chain")
+        self.z = self.z + dt * zhao.internal_force_error(self.F_I_d, law.P_N, np.array([signals[n] for n in WRENCHES]))
+        return self.outputs(signals)
+
+    def get_state(self):
+        return {"z": self.z.tolist()}
+
+    def set_state(self, state):
+        self.z = np.array(state["z"], dtype=float)
+
+
+def _outputs(tau, F_I, F_cmd, acceleration, law):
+    out = {f"arm{a}.tau{k}": 0.0 for a in ARMS for k in range(1, MAX_LINKS + 1)}
+    for a, row in zip(ARMS, tau):
+        out.update({f"arm{a}.tau{k}": float(value) for k, value in enumerate(row, start=1)})
+    for i, a in enumerate(ARMS):
+        for j, c in enumerate(("fx", "fy", "mz")):
+            out[f"internal{a}.{c}"] = float(F_I[3 * i + j])
+            out[f"internal_cmd{a}.{c}"] = float(F_cmd[3 * i + j])
+    out["command.ax"], out["command.ay"], out["command.alpha"] = map(float, acceleration)
+    out["condition.Je"], out["condition.grasp"], out["singular"] = law.cond_Je, law.cond_grasp, law.singular
+    return out

@@ -1,0 +1,73 @@
+"""Parameters of the coordinated controller, read from its named FMU parameters and validated.
+
+The nominal model's parameters carry the plant's names and defaults, and are
+read and checked by the plant's own dataclasses (`PlantParameters`), so that a
+message names the parameter as the user set it, e.g. "base.mass must be > 0".
+"""
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from components.dynamics.parameters import PlantParameters, Robot, TargetObject, default_signals
+from components.errors import ConfigurationError
+from components.interfaces import ARMS, coordinated_model_parameters
+
+WRENCH = ("fx", "fy", "mz")
+
+
+@dataclass(frozen=True)
+class Gains:
+    kp: float   # position gain, 1/s2
+    kv: float   # velocity gain, 1/s
+    ki: float   # internal-force integral gain, 1/s
+
+
+@dataclass(frozen=True)
+class CoordinatedParameters:
+    robot: Robot
+    object: TargetObject
+    gains: Gains
+    F_I_d: tuple            # desired internal force, hand 1 then hand 2, (fx, fy, mz) each
+    F_I_0: tuple            # commanded internal force at the start
+    condition_max: float
+
+    @property
+    def z0(self):
+        """Initial integral state: K_i z(0) + F_I^d = F_I(0)."""
+        return (np.array(self.F_I_0) - np.array(self.F_I_d)) / self.gains.ki
+
+    @classmethod
+    def from_signals(cls, p):
+        """Read and validate from a name -> value mapping (the FMU's parameters)."""
+        plant = default_signals()
+        plant.update({port.name: p[port.name] for port in coordinated_model_parameters()})
+        nominal = PlantParameters.from_signals(plant)
+        if nominal.n_links < 3:
+            raise ConfigurationError(f"n_links must be >= 3 for a full-rank generalized Jacobian (6 hand coordinates, "
+                                     f"2 n_links joints), got {nominal.n_links}")
+        gains = Gains(*(_positive(p, f"gain.{k}") for k in ("kp", "kv", "ki")))
+        limit = _positive(p, "condition.max")
+        if limit <= 1.0:
+            raise ConfigurationError(f"condition.max must be > 1, got {limit!r}")
+        return cls(nominal.robot, nominal.object, gains, _wrenches(p, "internal.desired"), _wrenches(p, "internal.initial"),
+                   limit)
+
+
+def _positive(p, name):
+    value = float(p[name])
+    if not (math.isfinite(value) and value > 0):
+        raise ConfigurationError(f"{name} must be > 0, got {value!r}")
+    return value
+
+
+def _wrenches(p, prefix):
+    values = []
+    for a in ARMS:
+        for c in WRENCH:
+            name = f"{prefix}{a}.{c}"
+            value = float(p[name])
+            if not math.isfinite(value):
+                raise ConfigurationError(f"{name} must be finite, got {value!r}")
+            values.append(value)
+    return tuple(values)
