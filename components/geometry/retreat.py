@@ -59,16 +59,23 @@ class RetreatPlan:
     def found(self):
         return self.direction is not None
 
+    def target(self, state):
+        """r*_co = r_co + alpha* eta, the base position where eq. (5) holds: (x, y) in I."""
+        return (state.x + self.distance * self.direction[0], state.y + self.distance * self.direction[1])
+
 
 def interiors_meet(a, b):
     """True if the interiors of two polygons have a common point (DE-9IM interior/interior)."""
     return bool(shapely.relate_pattern(a, b, "T********"))
 
 
-def in_collision(robot, object_geom):
-    """Sigma_R meets the interior of Sigma_O (touching the boundary is Wang's allowed point contact)."""
-    return bool(shapely.relate_pattern(object_geom, robot, "T********")
-                or shapely.relate_pattern(object_geom, robot, "*T*******"))
+def in_collision(pieces, object_geom):
+    """Sigma_R meets the interior of Sigma_O (touching the boundary is Wang's allowed point contact).
+
+    Tested member by member: GEOS before 3.13 cannot relate a GeometryCollection.
+    """
+    return any(shapely.relate_pattern(object_geom, p.geom, "T********")
+               or shapely.relate_pattern(object_geom, p.geom, "*T*******") for p in pieces)
 
 
 def classify(hull, object_geom):
@@ -261,8 +268,7 @@ def find_direction(geometry, state, object_geom, settings):
     must change first (see `components.geometry.planning.plan_retreat`).
     """
     pieces = robot_pieces(geometry, state)
-    robot = shapely.union_all([p.geom for p in pieces])
-    if in_collision(robot, object_geom):
+    if in_collision(pieces, object_geom):
         return RetreatPlan(0, reason="the robot's domain already intersects the object")
     hull = robot_hull(geometry, state)
     case = classify(hull, object_geom)

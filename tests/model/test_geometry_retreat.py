@@ -66,6 +66,7 @@ def test_case1_object_above_moves_robot_straight_down():
     exact = R_MAX + 1.0 - 2.9
     error = swept_domain(W, UP, S.eps_bar, True).error
     assert exact - 1e-7 <= plan.distance <= exact + error + 1e-6  # sound side: never short of exact
+    assert plan.target(UP) == pytest.approx((0.0, -plan.distance), abs=1e-12)
 
 
 def test_case1_separating_normal_from_the_closest_points():
