@@ -177,52 +177,80 @@ def _sweep_length(pieces, object_geom, eta, extra):
     return max(float(np.max(_vertices(object_geom) @ eta) - np.min(p @ eta)), 0.0) + extra
 
 
+def _start(pieces, object_geom):
+    """(d0, alpha_0): the present distance, and the alpha the sweep starts from (START_STEP if touching)."""
+    d0 = min(shapely.distance(p.geom, object_geom) for p in pieces)
+    return d0, (START_STEP if d0 <= TOL else 0.0)
+
+
+def swept_margin(pieces, object_geom, eta):
+    """Smallest distance between the object and each member's swept hull co(P u (P + A eta)) (m).
+
+    A translating convex member P sweeps exactly that hull over alpha in [0, A];
+    beyond A (`_sweep_length`) the projections on eta are separated. A touching
+    start (distance 0, Wang's point contact) is swept from alpha = START_STEP.
+    """
+    eta = np.asarray(eta, dtype=float)
+    d0, start = _start(pieces, object_geom)
+    big = _sweep_length(pieces, object_geom, eta, max(1.0, d0))
+    swept = [shapely.convex_hull(shapely.GeometryCollection([affinity.translate(p.geom, *(start * eta)),
+                                                             affinity.translate(p.geom, *(big * eta))]))
+             for p in pieces]
+    return float(np.min(shapely.distance(np.array(swept), object_geom)))
+
+
+def sampled_margin(pieces, object_geom, eta):
+    """Smallest robot-object distance at N_SAMPLES values of alpha in (0, A], geometric and uniform (m)."""
+    eta = np.asarray(eta, dtype=float)
+    d0, start = _start(pieces, object_geom)
+    big = _sweep_length(pieces, object_geom, eta, max(1.0, d0))
+    alphas = np.concatenate((np.geomspace(max(start, START_STEP), big, N_SAMPLES // 2),
+                             np.linspace(big / N_SAMPLES, big, N_SAMPLES // 2)))
+    moved = np.array([affinity.translate(object_geom, *(-al * eta)) for al in alphas])  # robot +al eta
+    return min(float(np.min(shapely.distance(moved, p.geom))) for p in pieces)
+
+
 def verify_direction(pieces, object_geom, eta):
     """Smallest robot-object distance over the straight retreat alpha eta, alpha > 0 (m; <= 0: collision).
 
-    Swept-volume test: a translating convex member P sweeps exactly
-    co(P u (P + A eta)) over alpha in [0, A]; beyond A (`_sweep_length`) the
-    projections on eta are separated. A touching start (distance 0, Wang's point
-    contact) is swept from alpha = START_STEP. Cross-checked by sampling alpha;
-    the smaller of the two is returned, so a bug in either shows as a rejection.
+    The swept-volume test (`swept_margin`, exact for convex members) cross-checked
+    by sampling alpha (`sampled_margin`); the smaller is returned, so a bug in
+    either shows as a rejection, never as a false clearance.
     """
-    eta = np.asarray(eta, dtype=float)
-    d0 = min(shapely.distance(p.geom, object_geom) for p in pieces)
-    start = START_STEP if d0 <= TOL else 0.0
-    big = _sweep_length(pieces, object_geom, eta, max(1.0, d0))
-    swept = []
-    for p in pieces:
-        a = affinity.translate(p.geom, *(start * eta))
-        b = affinity.translate(p.geom, *(big * eta))
-        swept.append(shapely.convex_hull(shapely.GeometryCollection([a, b])))
-    margin = float(np.min(shapely.distance(np.array(swept), object_geom)))
-    alphas = np.concatenate((np.geomspace(max(start, START_STEP), big, N_SAMPLES // 2),
-                             np.linspace(big / N_SAMPLES, big, N_SAMPLES // 2)))
-    moved = [affinity.translate(object_geom, *(-al * eta)) for al in alphas]  # robot +al eta == object -al eta
-    sampled = min(float(np.min(shapely.distance(np.array(moved), p.geom))) for p in pieces)
-    return min(margin, sampled)
+    return min(swept_margin(pieces, object_geom, eta), sampled_margin(pieces, object_geom, eta))
 
 
-def _best_verified(cands, pieces, object_geom, reason):
-    """The best-scoring candidate ((worst, total) margins, eta, edge, note) whose retreat verifies, else None with the reason."""
-    tried = 0
+def _best_verified(cands, pieces, object_geom, condition):
+    """The best-scoring candidate ((worst, total) margins, eta, edge, note) whose retreat verifies.
+
+    Every candidate with a positive score gets the cheap swept-volume test, best
+    score first; the first that passes it and `verify_direction` is returned.
+    Otherwise (None, None, 0.0, why), `why` naming the paper's `condition`.
+    """
+    swept_fail = 0
     # Score (worst margin, sum of margins): the sum breaks ties between directions whose
     # worst margin is the same, e.g. capped by the object's present distance to the base.
     for score, eta, edge, note in sorted(cands, key=lambda c: (-round(c[0][0], 9), -c[0][1])):
-        if score[0] <= 0 or tried >= 12:
+        if score[0] <= 0:
             break
-        tried += 1
+        # 1e-10 m: strictly clear, beyond the round-off of shapely's distance on ~1 m coordinates
+        if swept_margin(pieces, object_geom, eta) <= 1e-10:
+            swept_fail += 1
+            continue
         margin = verify_direction(pieces, object_geom, eta)
-        if margin > 1e-10:  # strictly clear, beyond round-off of shapely's distance on ~1 m coordinates
+        if margin > 1e-10:
             return eta, edge, margin, note
-    return None, None, 0.0, reason if tried == 0 else f"{reason}; {tried} candidate(s) failed the swept-volume check"
+    if swept_fail:
+        return None, None, 0.0, f"{swept_fail} direction(s) satisfy {condition} but fail the swept-volume check"
+    what = "exit edge and direction" if condition.startswith("eq") else "direction"
+    return None, None, 0.0, f"no {what} satisfies {condition}"
 
 
 def case1_direction(pieces, hull, object_geom):
     """Case 1: eta = normal of a separating line, toward co(Sigma_R). Returns (eta, None, margin, note)."""
     eta, sep = separating_normal(hull, object_geom)
     return _best_verified([((1.0 + sep, 0.0), eta, None, f"separating line, margin {sep:.3g} m")], pieces, object_geom,
-                          "no separating line verified")
+                          "case 1 (a separating line)")
 
 
 def case2_direction(pieces, hull, object_geom, settings):
@@ -241,7 +269,7 @@ def case2_direction(pieces, hull, object_geom, settings):
         v = _outward_directions(a, b, hull, settings.n_directions)
         margin, _, _ = projection_margin(inside, v, a, b)
         cands += [((m, m), -vk, (a, b), f"eq. (6) holds with margin {m:.3g} m") for m, vk in zip(margin, v) if m > 0]
-    return _best_verified(cands, pieces, object_geom, "no exit edge and direction satisfy eq. (6)")
+    return _best_verified(cands, pieces, object_geom, "eq. (6)")
 
 
 def case3_direction(pieces, hull, object_geom, settings):
@@ -258,7 +286,7 @@ def case3_direction(pieces, hull, object_geom, settings):
         clear8 = obstruction_clearance(object_geom, v[ok], t[ok], a, b, robot)
         cands += [((min(m, c), m + c), -vk, (a, b), f"eqs. (7), (8) hold with margins {m:.3g} m, {c:.3g} m")
                   for m, c, vk in zip(margin7[ok], clear8, v[ok])]
-    return _best_verified(cands, pieces, object_geom, "no exit edge and direction satisfy eqs. (7) and (8)")
+    return _best_verified(cands, pieces, object_geom, "eqs. (7) and (8)")
 
 
 def find_direction(geometry, state, object_geom, settings):
