@@ -33,10 +33,14 @@ class CallFailed(Exception):
         self.instance, self.call, self.status = instance, call, status
 
 
-def set_inputs(inst, batches, take=np.take):
+def set_inputs(inst, batches):
     """Gather each batch's values from the store and hand them to one fmi2SetXxx."""
-    for store, index, values, function, component, vr, n, ct_values, call in batches:
-        take(store, index, out=values)
+    for pairs, source, ct_values, store, index, values, function, component, vr, n, call in batches:
+        if pairs is None:
+            store.take(index, out=values)
+        else:
+            for destination, slot in pairs:
+                ct_values[destination] = source[slot]
         status = function(component, vr, n, ct_values)
         if status > WARNING:
             raise CallFailed(inst, call, status)

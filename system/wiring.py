@@ -25,8 +25,7 @@ class Instance:
     """One running FMU instance with its prepared calls.
 
     `gets` holds tuples (function, component, vr, n, values, call name);
-    each set list holds (store, index, values, function, component, vr, n,
-    ctypes values, call name). `sets_ft` are the inputs some output depends on
+    each set list holds the tuples of `_set_batches`. `sets_ft` are the inputs some output depends on
     (set before reading outputs), `sets_other` the rest (set before fmi2DoStep);
     `init_ft` and `init_other` split them by InitialUnknowns dependencies.
     """
@@ -125,20 +124,31 @@ def _get_batches(instance, md, slots, stores):
     return batches
 
 
+SMALL = 8  # up to this many values, element copies between ctypes views beat numpy.take
+
+
 def _set_batches(instance, md, connections, slots, stores):
-    """One set per type for `connections` into `instance`, gathering from the stores."""
+    """One set per type for `connections` into `instance`, gathering from the stores.
+
+    A batch is (pairs, source view, values view, store, index, values array,
+    function, component, vr, n, call name): small batches copy `pairs`
+    (destination, slot) between ctypes views, large ones use `store.take`.
+    """
     batches = []
     for typ in ("Real", "Integer", "Boolean"):
         mine = [c for c in connections if _variables(md)[c.endConnector].type == typ]
         if not mine:
             continue
         store_name = STORE_OF[typ]
+        store = stores[store_name]
         index = np.array([slots[(c.startElement, c.startConnector)][1] for c in mine], dtype=np.intp)
         values = np.zeros(len(mine), dtype=NUMPY_OF[store_name])
         ct_values = (C_TYPES[typ] * len(mine)).from_address(values.ctypes.data)
+        source = (C_TYPES[typ] * len(store)).from_address(store.ctypes.data)
+        pairs = tuple(enumerate(index.tolist())) if len(mine) <= SMALL else None
         vr = (ctypes.c_uint * len(mine))(*[_variables(md)[c.endConnector].valueReference for c in mine])
-        batches.append((stores[store_name], index, values, _function(instance.slave, "Set", typ),
-                        instance.slave.component, vr, len(mine), ct_values, f"fmi2Set{typ}"))
+        batches.append((pairs, source, ct_values, store, index, values, _function(instance.slave, "Set", typ),
+                        instance.slave.component, vr, len(mine), f"fmi2Set{typ}"))
     return batches
 
 
@@ -161,6 +171,7 @@ def build_wiring(description, models, instances):
     record_slots = []
     for store in ("real", "int"):
         cols = [i for i, (_, key) in enumerate(record) if slots[key][0] == store]
-        record_slots.append((store, np.array(cols, dtype=np.intp) + 1,
+        if cols:
+            record_slots.append((store, np.array(cols, dtype=np.intp) + 1,
                              np.array([slots[record[i][1]][1] for i in cols], dtype=np.intp)))
     return Wiring(instances, stores, ["time"] + [n for n, _ in record], record_slots)
