@@ -8,11 +8,8 @@ over single-joint moves of +-joint_step (one variable at a time, as the paper's
 elementary maneuvers), preferring the largest D, accepting a move only if
 - the new joint angles satisfy (C2) (the (C2) set is a box in q, so the ends of a
   single-joint move suffice),
-- no point of the robot comes within reach of the object during the move: at
-  sub-steps of angle delta, dist(Sigma_R, Sigma_O) > R delta / 2, R the distance
-  from the moving joint to the farthest point it carries (a point moves along an
-  arc of length R delta between sub-steps, so it is never farther than R delta / 2
-  from a sampled position) -- a sound test,
+- the robot cannot touch the object during the move (a sound bound between
+  sampled sub-steps, see `move_is_safe`),
 - no arm-arm or second-link-base contact at the sub-steps (sec. 3 (a) ii-iii),
 - D_new contains D_old (within NEST_TOL),
 and it stops at the first configuration where cases 1-3 give a verified direction.
@@ -25,7 +22,7 @@ import numpy as np
 import shapely
 
 from components.geometry.admissibility import check_joint_angles
-from components.geometry.domain import robot_domain, robot_hull, self_contacts
+from components.geometry.domain import robot_domain, robot_hull, robot_object_distance, self_contacts
 from components.geometry.retreat import TOL, RetreatPlan, find_direction, retreat_distance
 from components.interfaces import ARMS
 
@@ -53,19 +50,28 @@ def _reach(geometry, arm, k):
 
 
 def move_is_safe(geometry, state, q_new, arm, k, object_geom):
-    """True if moving joint k of `arm` from state.q to q_new keeps off the object and off itself."""
+    """True if moving joint k of `arm` from state.q to q_new keeps off the object and off itself.
+
+    Between sub-steps t_i, t_(i+1) every point moves along an arc of length at most
+    R delta_i (R from `_reach`), so the robot-object distance there is at least
+    (D_i + D_(i+1) - R delta_i) / 2, D_i the distances at the sub-steps: the move
+    is accepted if that bound stays > 0 on every interval. Sub-steps move the
+    farthest point by min(MOTION_STEP, D_0) (at least 0.1 mm), so a move away
+    from a close object is not refused for want of resolution.
+    """
     q0 = np.array(state.q, dtype=float)
     delta = float(q_new[arm - 1][k - 1] - q0[arm - 1, k - 1])
     reach = _reach(geometry, arm, k)
-    n = max(1, ceil(reach * abs(delta) / MOTION_STEP))
+    d_prev = robot_object_distance(geometry, state, object_geom)
+    n = max(1, ceil(reach * abs(delta) / min(MOTION_STEP, max(d_prev, 1e-4))))
     for s in np.linspace(0.0, 1.0, n + 1)[1:]:
         q = q0.copy()
         q[arm - 1, k - 1] += s * delta
         st = state.with_q(q)
-        if shapely.distance(robot_domain(geometry, st), object_geom) <= reach * abs(delta) / n / 2:
+        d = robot_object_distance(geometry, st, object_geom)
+        if d_prev + d <= reach * abs(delta) / n or self_contacts(geometry, st):
             return False
-        if self_contacts(geometry, st):
-            return False
+        d_prev = d
     return True
 
 

@@ -235,3 +235,17 @@ def test_plan_is_invariant_under_a_rigid_motion_of_the_scene(state, obj):
     # flip, so directions agree to one sampling step and distances to the Gamma drawing error.
     assert _angle(b.direction, np.array([[c, -s], [s, c]]) @ a.direction) <= ANGLE_STEP + 1e-9
     assert b.distance == pytest.approx(a.distance, abs=swept_domain(W, UP, S.eps_bar, True).error + 1e-6)
+
+
+def test_joint_move_check_resolves_a_close_object():
+    # Object 3 mm right of arm 1's links (x = -1 + .003): turning arm 1 left (q1 up, CCW) moves away
+    # and must be accepted although the gap is below the 1 cm sub-step; turning it right must not.
+    #   o|[O]   .   o
+    #   ||[O]       |
+    from components.geometry.planning import move_is_safe
+    obj = box(-0.997, 0.5, -0.8, 1.4)
+    away = ((pi / 2 + 0.1, 0.0), (pi / 2, 0.0))
+    toward = ((pi / 2 - 0.1, 0.0), (pi / 2, 0.0))
+    assert move_is_safe(W, UP, away, 1, 1, obj)
+    assert not move_is_safe(W, UP, toward, 1, 1, obj)
+    assert not move_is_safe(W, UP, ((pi / 2, -0.1), (pi / 2, 0.0)), 1, 2, obj)  # link 2 tips into it
