@@ -6,13 +6,17 @@ and the object pose and calls the functions below.
 """
 from components.geometry.admissibility import (AdmissibilityReport, Inequality, check_admissibility,
                                                check_joint_angles, check_link_lengths, shoulder_interval)
-from components.geometry.domain import (SweptDomain, approach_direction, clearance, distance, end_effectors, grip_points,
-                                        object_polygon, robot_domain, robot_hull, robot_object_distance,
+from components.geometry.domain import (SweptDomain, approach_direction, clearance, distance, end_effectors,
+                                        grip_points, object_polygon, robot_domain, robot_hull, robot_object_distance,
                                         robot_pieces, self_contacts, swept_domain)
 from components.geometry.model import ObjectGeometry, RobotGeometry, RobotState, parse_outline
 from components.geometry.planning import free_domain, plan_retreat, reconfigure
 from components.geometry.retreat import (RetreatPlan, RetreatSettings, classify, exit_edges, find_direction,
                                          retreat_distance, verify_direction)
 
-
-__all__ = [name for name in dir() if not name.startswith("_")]
+__all__ = ["AdmissibilityReport", "Inequality", "check_admissibility", "check_joint_angles", "check_link_lengths",
+           "shoulder_interval", "SweptDomain", "approach_direction", "clearance", "distance", "end_effectors",
+           "grip_points", "object_polygon", "robot_domain", "robot_hull", "robot_object_distance", "robot_pieces",
+           "self_contacts", "swept_domain", "ObjectGeometry", "RobotGeometry", "RobotState", "parse_outline",
+           "free_domain", "plan_retreat", "reconfigure", "RetreatPlan", "RetreatSettings", "classify", "exit_edges",
+           "find_direction", "retreat_distance", "verify_direction"]

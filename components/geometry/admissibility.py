@@ -146,9 +146,10 @@ def shoulder_rays(geometry, arm):
     o = np.array(geometry.mounts[arm - 1])
     for i in range(4):
         start, end = corners[i], corners[(i + 1) % 4]
-        along = end - start
-        t = np.dot(o - start, along) / np.dot(along, along)
-        if not (-TOL <= t <= 1 + TOL) or abs(along[0] * (o - start)[1] - along[1] * (o - start)[0]) / np.linalg.norm(along) > TOL:
+        along, rel = end - start, o - start
+        t = np.dot(rel, along) / np.dot(along, along)
+        off = abs(along[0] * rel[1] - along[1] * rel[0]) / np.linalg.norm(along)  # distance to the edge line
+        if not (-TOL <= t <= 1 + TOL) or off > TOL:
             continue
         if t >= 1 - TOL:  # corner at the end of this edge: forward ray runs along the next edge
             nxt = corners[(i + 2) % 4] - end

@@ -22,8 +22,8 @@ import shapely
 from shapely import affinity
 from shapely.geometry import Polygon, box
 
-from components.geometry import (RetreatSettings, RobotGeometry, RobotState, check_joint_angles, end_effectors, classify,
-                                 find_direction, free_domain, plan_retreat, reconfigure, retreat_distance,
+from components.geometry import (RetreatSettings, RobotGeometry, RobotState, check_joint_angles, classify,
+                                 end_effectors, find_direction, free_domain, plan_retreat, reconfigure, retreat_distance,
                                  robot_hull, robot_pieces, swept_domain, verify_direction)
 from components.geometry.retreat import projection_margin
 
