@@ -150,8 +150,9 @@ def test_case3_verified_directions_form_the_hand_computed_cone():
     for a in np.linspace(-pi / 2, pi / 2, 91)[1:-1]:  # every 2 deg
         eta = -np.array([np.sin(a), np.cos(a)])  # v at angle a from +y
         ok = verify_direction(robot_pieces(W, UP), obj, eta) > 0
-        # 0.6 deg either side of the cone edge: the swept corner path passes the arm's end within ~1 mm
-        if abs(abs(a) - cone) > np.radians(0.6):
+        # On the cone edge (43.26 deg) the corner path grazes the arm tip, a tie decided by round-off:
+        # skip 0.1 deg about it (no 2-degree sample falls there; the nearest passes the tip by ~1 cm).
+        if abs(abs(a) - cone) > np.radians(0.1):
             assert ok == (abs(a) < cone), degrees(a)
 
 
