@@ -19,5 +19,6 @@ class Jacobi(Master):
             if status > 1:
                 raise CallFailed(inst, "fmi2DoStep", status)
         for inst in self.schedule.communicating_at(k + 1):
-            set_inputs(inst, inst.sets_ft)
+            if inst.sets_ft:  # most instances have no feedthrough: skip the empty call
+                set_inputs(inst, inst.sets_ft)
             get_outputs(inst)

@@ -149,8 +149,9 @@ class Master:
         k = self.k
         self._guarded(self._step_impl, k)
         self.k = k + 1
-        self.recorder.record(self.k, self.time(self.k), self.wiring)
-        return self.time(self.k)
+        t = self.t0 + self.k * self.h
+        self.recorder.record(self.k, t, self.wiring)
+        return t
 
     def _step_impl(self, k):
         raise NotImplementedError
