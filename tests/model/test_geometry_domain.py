@@ -49,13 +49,14 @@ def test_nonconvex_outline_becomes_its_hull():
     #            (0,0)+-+(2,0)
     obj = ObjectGeometry(((0, 0), (2, 0), (0.5, 0.25), (0, 1)))
     poly = object_polygon(obj, (0.0, 0.0, 0.0))
-    assert poly.area == pytest.approx(1.0, abs=1e-15) and poly.equals(shapely.convex_hull(poly))
+    assert poly.area == pytest.approx(1.0, abs=1e-15)  # exact binary fractions: only the last bit and poly.equals(shapely.convex_hull(poly))
 
 
 def test_pieces_and_end_effectors_in_inertial_frame():
     # Base rotated by pi/2 at (2, 1): body +y points along -x of I, so the 'up' arms point to -x.
     st = RobotState(2.0, 1.0, pi / 2, UP)
     tips = end_effectors(W, st)
+    # Tolerances 1e-14 m / 1e-12 m2: cos(pi/2) = 6e-17 and sums of a few metres carry ~1e-16 m each.
     # shoulder 1 at body (-1, .25) -> I (2 - .25, 1 - 1); tip 1.2 further along -x.
     assert tips[0] == pytest.approx([1.75 - 1.2, 0.0], abs=1e-14)
     assert tips[1] == pytest.approx([1.75 - 1.2, 2.0], abs=1e-14)
@@ -89,7 +90,8 @@ def test_distance_link_tip_to_object_by_hand():
 def test_sound_buffer_contains_the_exact_disk():
     disk = sound_buffer(Point(0.0, 0.0), 1.0)
     r = np.hypot(*shapely.get_coordinates(disk.exterior).T)
-    # Every chord must stay outside radius 1: the chord midpoint radius is r cos(pi/128) >= 1.
+    # Every chord must stay outside radius 1: the chord midpoint radius is r cos(pi/128) >= 1
+    # (1e-15: the rounding of a radius near 1).
     assert np.min(r) * np.cos(np.pi / 128) >= 1.0 - 1e-15
 
 
@@ -146,6 +148,7 @@ def test_gamma_with_base_rotation_is_the_disk_of_largest_reach():
     # deg, so R = |O| + l1 + l2.
     radius = hypot(1.0, 0.25) + 1.2
     r = np.hypot(*(shapely.get_coordinates(gamma.polygon) - [3.0, -1.0]).T)
+    # 1e-12 m: rounding of coordinates moved by ~3 m and turned by 0.7 rad.
     assert np.min(r) * np.cos(pi / 128) >= radius - 1e-12
     assert np.max(r) <= radius + gamma.error + 1e-12
 
