@@ -12,11 +12,11 @@ import time as clock
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from system import checks, plots, scenarios
+from system import checks, scenarios
 from system.algorithms import ALGORITHMS
 from system.errors import FmuFault, Interrupted
-from system.master import FATAL, Recorder
-from system.results import ResultWriter, structured
+from system.master import FATAL
+from system.results import Recorder, ResultWriter, structured
 from system.runtime import default_session
 from system.wiring import Instance, build_wiring
 
@@ -153,6 +153,7 @@ def _finish(description, result, out_dir):
     if module is not None and len(result.data):
         result.summary["metrics"] = module.summarize(result.data, out_dir)
     elif out_dir is not None and len(result.data):
+        from system import plots  # matplotlib only when a plot is wanted: workers import `system` often
         plots.plot_all(result.data, out_dir / "results.png", title=description.name)
     if out_dir is not None:
         (out_dir / "summary.json").write_text(json.dumps(result.summary, indent=2, default=str) + "\n")

@@ -13,8 +13,6 @@ so a direct-feedthrough block (e.g. a controller whose output depends on its
 input) adds no step of delay. Inputs no output depends on are set just before
 the instance's next fmi2DoStep.
 """
-import time as clock
-
 import numpy as np
 from fmpy.fmi2 import fmi2Terminated
 
@@ -195,39 +193,3 @@ class Master:
                     pass
         self.state = "terminated"
 
-
-class Recorder:
-    """Rows of recorded values, kept in memory and streamed to a `ResultWriter`.
-
-    Parameters
-    ----------
-    n_rows : int
-        Communication points of the run (steps + 1).
-    writer : ResultWriter or None
-        Receives blocks of rows every `flush_every` rows and at the end.
-    progress : tqdm or None
-    """
-
-    def __init__(self, n_rows, n_columns, writer=None, progress=None, flush_every=256):
-        self.data = np.full((n_rows, n_columns), np.nan)
-        self.rows, self.written = 0, 0
-        self.writer, self.progress, self.flush_every = writer, progress, flush_every
-        self._last = clock.monotonic()
-
-    def record(self, j, t, wiring):
-        """Copy the recorded slots of communication point j into row j."""
-        row = self.data[j]
-        row[0] = t
-        for store, columns, slots in wiring.record_slots:
-            row[columns] = wiring.stores[store][slots]
-        self.rows = j + 1
-        if self.rows - self.written >= self.flush_every:
-            self.flush()
-
-    def flush(self):
-        """Write the rows not yet on disk and advance the progress bar."""
-        if self.writer is not None and self.rows > self.written:
-            self.writer.write(self.data[self.written:self.rows])
-        if self.progress is not None:
-            self.progress.update(self.rows - self.written)
-        self.written = self.rows

@@ -5,6 +5,8 @@ communication point, every value printed with 17 significant digits (exact
 round trip of a double), so `fmpy.util.read_csv` reads it back bit for bit.
 Booleans and Integers are written as numbers.
 """
+import time as clock
+
 import numpy as np
 
 
@@ -31,3 +33,44 @@ def structured(data, columns):
     for i, name in enumerate(columns):
         array[name] = data[:, i]
     return array
+
+
+class Recorder:
+    """Rows of recorded values, kept in memory and streamed to a `ResultWriter`.
+
+    Parameters
+    ----------
+    n_rows : int
+        Communication points of the run (steps + 1).
+    writer : ResultWriter or None
+        Receives blocks of rows every `flush_every` rows and at the end.
+    progress : tqdm or None
+    flush_every : int
+        Rows per block written; a slow run also writes whatever it has every second.
+    """
+
+    def __init__(self, n_rows, n_columns, writer=None, progress=None, flush_every=256):
+        self.data = np.full((n_rows, n_columns), np.nan)
+        self.rows, self.written = 0, 0
+        self.writer, self.progress, self.flush_every = writer, progress, flush_every
+        self._last = clock.monotonic()
+
+    def record(self, j, t, wiring):
+        """Copy the recorded slots of communication point j into row j."""
+        row = self.data[j]
+        row[0] = t
+        for store, columns, slots in wiring.record_slots:
+            row[columns] = wiring.stores[store][slots]
+        self.rows = j + 1
+        pending = self.rows - self.written
+        if pending >= self.flush_every or (pending % 16 == 0 and clock.monotonic() - self._last > 1.0):
+            self.flush()  # by rows for fast runs, at least every second for slow ones
+
+    def flush(self):
+        """Write the rows not yet on disk and advance the progress bar."""
+        if self.writer is not None and self.rows > self.written:
+            self.writer.write(self.data[self.written:self.rows])
+        if self.progress is not None:
+            self.progress.update(self.rows - self.written)
+        self.written = self.rows
+        self._last = clock.monotonic()
