@@ -21,8 +21,12 @@ Format (top-level keys must come before the first table, as TOML requires)::
 
 `scenario = "NAME"` selects `system/scenarios/NAME.py` (default: the file name).
 """
-import tomllib
 from pathlib import Path
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10: the same parser, as the `tomli` package
+    import tomli as tomllib
 
 from system.description import Component, Connection, DefaultExperiment, SystemDescription
 from system.errors import DescriptionError
