@@ -99,8 +99,8 @@ def _entry_modules(tmp_path_factory):
 def open_fmu(_entry_modules):
     """open_fmu(path, **FmuHarness kwargs) -> FmuHarness; every instance is closed after the test.
 
-    If instantiation or initialization fails, `FmuCallError` propagates (the
-    instance is freed first when it got that far).
+    If instantiation or initialization fails, `FmuCallError` propagates; the
+    instance is closed after the test, or abandoned if it returned fmi2Fatal.
     """
     opened = []
 
@@ -114,4 +114,23 @@ def open_fmu(_entry_modules):
         return harness
     yield open_one
     for harness in opened:
+        if any(status == "fatal" for status, _ in harness.log):
+            _abandon(harness)
         harness.close()
+
+
+_ABANDONED = []   # instances after fmi2Fatal: kept alive, never terminated nor freed (see `_abandon`)
+
+
+def _abandon(harness):
+    """Drop an instance that returned fmi2Fatal without any further FMI call.
+
+    FMI 2.0 allows no call after fmi2Fatal, and pythonfmu 0.7.0 enforces it the
+    hard way: on a Python exception its `handle_py_exception` releases the
+    instance's Python objects (`cleanPyObject`) without clearing the pointers,
+    so fmi2Terminate calls into a freed object and fmi2FreeInstance releases
+    the slave class a second time; either crashes the process at a later FMI
+    call of any instance. The instance is leaked instead (a few kB).
+    """
+    _ABANDONED.append(harness.fmu)
+    harness.fmu = None

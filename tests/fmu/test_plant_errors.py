@@ -1,0 +1,64 @@
+"""Bad input through the built FMU: one test per named error, the culprit named in the FMU's log.
+
+A non-finite input makes fmi2DoStep return fmi2Discard (pythonfmu's only
+non-fatal failure, see components/fmu/ports.py) with an `InputError` naming the
+variable; a bad parameter or an inconsistent grasped start makes
+fmi2ExitInitializationMode fail (fmi2Fatal) with a `ConfigurationError` or an
+`InconsistentStateError` naming the parameter. Each test then opens a fresh
+instance and steps it: the host process (this test) survives.
+"""
+import math
+
+import pytest
+
+from system.harness import FmuCallError
+
+
+def messages(error):
+    return " | ".join(message for _, message in error.log)
+
+
+def assert_fresh_instance_works(open_plant):
+    plant = open_plant(instance_name="after_the_fault")
+    plant.step(0.01)
+    assert plant.get("grasped") and plant.get("constraint.residual") < 1e-9
+
+
+@pytest.mark.parametrize("name", ["arm1.tau2", "arm2.tau3", "base.fx", "base.tau"])
+@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
+def test_non_finite_input_is_discarded_with_input_error(open_plant, name, value):
+    plant = open_plant()
+    plant.step(0.01)
+    with pytest.raises(FmuCallError) as caught:
+        plant.step(0.01, {name: value})
+    assert caught.value.status == "discard"
+    log = messages(caught.value)
+    assert "InputError" in log and name in log, log
+    assert_fresh_instance_works(open_plant)
+
+
+CONFIGURATION = [("base.mass", 0.0), ("base.inertia", -200.0), ("arm1.link2.length", 0.0),
+                 ("arm2.link3.inertia", -0.1), ("arm2.link1.mass", -15.0), ("object.mass", 0.0),
+                 ("object.inertia", -1.0), ("n_links", 0), ("n_links", 7)]
+
+
+@pytest.mark.parametrize("name, value", CONFIGURATION)
+def test_bad_parameter_is_refused_at_initialization_with_configuration_error(open_plant, name, value):
+    plant = open_plant({name: value}, initialize=False)
+    with pytest.raises(FmuCallError) as caught:
+        plant.initialize()
+    assert caught.value.call == "fmi2ExitInitializationMode" and caught.value.status in ("error", "fatal")
+    log = messages(caught.value)
+    assert "ConfigurationError" in log and name in log, log
+    assert_fresh_instance_works(open_plant)
+
+
+def test_inconsistent_grasped_start_is_refused_with_inconsistent_state_error(open_plant):
+    """grasped0 true without inverse kinematics and the object 0.2 m away from where the hands hold it."""
+    plant = open_plant({"grasped0": True, "solve_ik0": False, "object.x0": 1.7}, initialize=False)
+    with pytest.raises(FmuCallError) as caught:
+        plant.initialize()
+    assert caught.value.call == "fmi2ExitInitializationMode" and caught.value.status in ("error", "fatal")
+    log = messages(caught.value)
+    assert "InconsistentStateError" in log and "grasped0" in log, log
+    assert_fresh_instance_works(open_plant)
