@@ -17,7 +17,7 @@ ORDER = ("ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions", 
          "DefaultExperiment", "VendorAnnotations", "ModelVariables", "ModelStructure")
 
 
-def add_model_structure(fmu, dependencies=None, units=None):
+def add_model_structure(fmu, dependencies=None, units=None, initial_dependencies=None):
     """Rewrite `fmu` in place with `units` and output `dependencies`.
 
     Parameters
@@ -29,12 +29,15 @@ def add_model_structure(fmu, dependencies=None, units=None):
         attribute, which FMI reads as "depends on everything".
     units : dict or None
         {variable name: unit}, for Real variables; declared in UnitDefinitions.
+    initial_dependencies : dict or None
+        The same for `InitialUnknowns` (initialization mode), where they
+        differ; an output missing here takes its `dependencies` entry.
     """
     fmu = Path(fmu)
     with zipfile.ZipFile(fmu) as archive:
         root = ET.fromstring(archive.read("modelDescription.xml"))
     _add_units(root, units or {})
-    _write_structure(root, dependencies or {})
+    _write_structure(root, dependencies or {}, {**(dependencies or {}), **(initial_dependencies or {})})
     root[:] = sorted(root, key=lambda e: ORDER.index(e.tag) if e.tag in ORDER else len(ORDER))
     ET.indent(root)
     _replace_member(fmu, "modelDescription.xml",
@@ -55,7 +58,7 @@ def _add_units(root, units):
         ET.SubElement(definitions, "Unit", name=unit)
 
 
-def _write_structure(root, dependencies):
+def _write_structure(root, dependencies, initial_dependencies):
     """Outputs and InitialUnknowns, one Unknown per output, in index order."""
     variables = list(root.find("ModelVariables"))
     index = {sv.get("name"): i + 1 for i, sv in enumerate(variables)}
@@ -68,15 +71,19 @@ def _write_structure(root, dependencies):
     for sv in variables:
         if sv.get("causality") != "output":
             continue
-        attributes = {"index": str(index[sv.get("name")])}
-        if sv.get("name") in dependencies:
-            attributes["dependencies"] = " ".join(
-                str(i) for i in sorted(index[name] for name in dependencies[sv.get("name")]))
-        ET.SubElement(outputs, "Unknown", attributes)
+        ET.SubElement(outputs, "Unknown", _unknown(sv.get("name"), index, dependencies))
         if sv.get("initial", "calculated") in ("approx", "calculated"):
-            ET.SubElement(initial, "Unknown", attributes)
+            ET.SubElement(initial, "Unknown", _unknown(sv.get("name"), index, initial_dependencies))
     if not len(initial):
         structure.remove(initial)
+
+
+def _unknown(name, index, dependencies):
+    """Attributes of one `Unknown`: its index and, if declared, its dependencies (indices)."""
+    attributes = {"index": str(index[name])}
+    if name in dependencies:
+        attributes["dependencies"] = " ".join(str(i) for i in sorted(index[n] for n in dependencies[name]))
+    return attributes
 
 
 def _replace_member(archive_path, member, data):

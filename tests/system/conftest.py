@@ -20,13 +20,14 @@ HERE = Path(__file__).resolve().parent
 SOURCES = HERE / "fmus"
 HEADERS = Path(fmpy.__file__).parent / "c-code"
 
-# script -> (key, output dependencies, units)
+# script -> (key, output dependencies, units[, InitialUnknowns dependencies])
 PYTHON_FMUS = {
     "tsys_gain.py": ("gain", {"y": ["u"]}, {}),
     "tsys_integrator.py": ("integrator", {"x": []}, {"x0": "m", "u": "m/s", "x": "m"}),
     "tsys_delay.py": ("delay", {"y": []}, {}),
     "tsys_counter.py": ("counter", {"n": [], "even": []}, {}),
     "tsys_fail.py": ("fail", {"t": []}, {}),
+    "tsys_latch.py": ("latch", {"u_init": []}, {}, {"u_init": ["u"]}),
 }
 
 
@@ -34,10 +35,10 @@ def build_python_fmus(folder):
     """Build and post-process every pythonfmu test FMU into `folder`; returns {key: path}."""
     from pythonfmu.builder import FmuBuilder
     paths = {}
-    for script, (key, dependencies, units) in PYTHON_FMUS.items():
+    for script, (key, dependencies, units, *initial) in PYTHON_FMUS.items():
         fmu = Path(FmuBuilder.build_FMU(SOURCES / script, dest=folder))
         fmu = fmu if fmu.is_absolute() else Path(folder) / fmu
-        add_model_structure(fmu, dependencies, units)
+        add_model_structure(fmu, dependencies, units, *initial)
         paths[key] = fmu
     return paths
 

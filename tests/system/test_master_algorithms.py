@@ -207,3 +207,28 @@ parameters = { k = 3.0 }
 """.replace("{ k", "{ k").replace("0 }", "0 }")
     data = run_text(write_system, text).data
     np.testing.assert_allclose(data["a.y"][1:] / data["a.y"][:-1], 1.5, rtol=1e-15)
+
+
+INITIALIZATION = """
+connections = ["gain.y -> latch.u", "source.x -> gain.u"]
+[experiment]
+stop_time = 0.2
+step = 0.1
+algorithm = "{algorithm}"
+[instances.latch]
+fmu = "{latch}"
+[instances.gain]
+fmu = "{gain}"
+parameters = { k = 2.0 }
+[instances.source]
+fmu = "{integrator}"
+parameters = { x0 = 3.0 }
+"""
+
+
+@pytest.mark.parametrize("algorithm", sorted(ALGORITHMS))
+def test_initialization_propagates_in_dependency_order(write_system, algorithm):
+    """In initialization mode source.x = x0 reaches latch.u through the feedthrough gain before
+    fmi2ExitInitializationMode, although the instances are declared in the reverse order."""
+    data = run_text(write_system, INITIALIZATION.replace("{algorithm}", algorithm)).data
+    np.testing.assert_array_equal(data["latch.u_init"], [6.0, 6.0, 6.0])

@@ -27,7 +27,7 @@ def cintegrator(fmus):
     return fmus["cintegrator"]
 
 
-@pytest.mark.parametrize("key", ["gain", "integrator", "delay", "counter", "fail", "cintegrator"])
+@pytest.mark.parametrize("key", ["gain", "integrator", "delay", "counter", "fail", "latch", "cintegrator"])
 def test_test_fmus_pass_fmpy_validation(fmus, key):
     if fmus[key] is None:
         pytest.skip("gcc not found: the C test FMU cannot be built")
