@@ -1,0 +1,73 @@
+"""The `tracking` system (Zhao et al. sec. 4) run by the master on the built FMUs: metrics, figures, no extra delay."""
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from system.execution import run
+from system.scenarios import tracking
+from system.toml_format import read_toml
+
+SYSTEM = Path(__file__).resolve().parents[2] / "system" / "systems" / "tracking.toml"
+
+
+@pytest.fixture(scope="module")
+def description(built_fmu, fmu_dir):
+    """tracking.toml next to the FMUs built for this test run (its FMU paths are relative to the file)."""
+    for name in ("DualArmPlant", "ObjectTrajectory", "CoordinatedController"):
+        built_fmu(name)
+    shutil.copy(SYSTEM, fmu_dir / SYSTEM.name)
+    return read_toml(fmu_dir / SYSTEM.name)
+
+
+@pytest.fixture(scope="module")
+def paper_run(description, tmp_path_factory):
+    out = tmp_path_factory.mktemp("tracking")
+    return run(description, out_dir=out), out
+
+
+def test_description_says_how_the_delay_is_avoided():
+    text = SYSTEM.read_text()
+    assert "No extra delay" in text and 'algorithm = "jacobi"' in text and "step = 0.01" in text
+
+
+def test_paper_run_follows_the_analysis(paper_run):
+    """10 ms, 10 s: within 5 % of e0 of e'' + Kv e' + Kp e = 0 (3.97 % measured: the zero-order hold alone);
+    the same numbers as the FMUs stepped by hand in tests/fmu/test_controller_loop.py, so the master adds no delay."""
+    result, _ = paper_run
+    m = result.summary["metrics"]
+    assert result.summary["status"] == "ok" and result.summary["steps"] == 1000
+    assert m["object_error_vs_analysis_percent_e0"] == pytest.approx(3.97, abs=0.05)
+    assert m["internal_force_vs_analysis_percent_F_I0"] == pytest.approx(61.1, abs=0.5)
+    assert m["momentum_drift"] < 1e-9 and m["constraint_residual_max_m"] < 1e-9
+    assert 0.05 < m["base_peak_displacement_m"] < 0.2 and 0.03 < m["base_peak_attitude_change_rad"] < 0.1
+    assert max(m["final_error_last_1s"].values()) < 1e-3
+
+
+def test_paper_run_writes_figures_and_summary(paper_run):
+    _, out = paper_run
+    for name in ("fig2_object_tracking.png", "fig3_spacecraft.png", "fig4_internal_force.png", "fig5_joints.png",
+                 "robot.png", "results.csv"):
+        assert (out / name).stat().st_size > 1000, name
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["metrics"]["robot_picture"] == "robot.png"
+
+
+def test_halving_the_step_halves_the_deviations(description):
+    """Through the master, 10 ms -> 5 ms over the transient (2 s): both deviations divide by 1.5 to 2.5."""
+    coarse, fine = (run(description, stop_time=2.0, step=h).summary["metrics"] for h in (0.01, 0.005))
+    for key in ("object_error_vs_analysis_percent_e0", "internal_force_vs_analysis_percent_F_I0"):
+        assert 1.5 < coarse[key] / fine[key] < 2.5, (key, coarse[key], fine[key])
+
+
+def test_scenario_reference_is_the_analytic_solution():
+    """analytic_error solves e'' + Kv e' + Kp e = 0 with its initial conditions (second differences, h = 1e-4)."""
+    t = np.linspace(0.0, 2.0, 20001)
+    e = tracking.analytic_error(t, np.array([0.2, -0.1, 0.05]), np.array([0.0, 0.3, -0.1]))
+    h = t[1] - t[0]
+    e_dot = np.gradient(e, h, axis=0)
+    e_ddot = (e[2:] - 2 * e[1:-1] + e[:-2]) / h ** 2
+    assert np.abs(e_ddot + tracking.KV * e_dot[1:-1] + tracking.KP * e[1:-1]).max() < 1e-3
+    assert e[0] == pytest.approx([0.2, -0.1, 0.05]) and e_dot[0] == pytest.approx([0.0, 0.3, -0.1], abs=1e-3)
