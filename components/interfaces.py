@@ -290,3 +290,115 @@ def trajectory_parameters():
 def trajectory_outputs():
     """`xd.*` at the FMU's current time: a function of time only (no inputs, no feedthrough)."""
     return as_outputs(desired_motion())
+
+
+# ----------------------------------------------------------------------------- Wang: maneuver controller, supervisor
+# Wang gives no numbers for his robot. This one is a plausible small free flyer (our choice): a 2 m x 1 m,
+# 200 kg base, both shoulders on its front edge (body y = +0.5 m, facing the object along the heading n_R,
+# body +y), 1.2 m apart, two 2-link arms of 0.5 m + 0.4 m (8 kg, 5 kg; centroids at mid-link; thin-rod
+# inertias m l^2 / 12). (C1): l1 = 0.5 > l2 = 0.4 and l1 + l1' = 1.0 < w = 1.2. (C2) eq. (3), re-derived
+# in components.geometry.admissibility: 0.977 < q1 < 2.164 rad with eps_bar = 0.05 rad.
+def _wang_robot():
+    values = {"n_links": 2, "base.mass": 200.0, "base.inertia": 200.0 * (2.0 ** 2 + 1.0 ** 2) / 12,
+              "base.width": 2.0, "base.height": 1.0, "base.rect.cx": 0.0, "base.rect.cy": 0.0,
+              "base.mount1.x": -0.6, "base.mount1.y": 0.5, "base.mount2.x": 0.6, "base.mount2.y": 0.5}
+    for a in ARMS:
+        for k, (length, mass) in enumerate(((0.5, 8.0), (0.4, 5.0)), start=1):
+            values.update({f"arm{a}.link{k}.length": length, f"arm{a}.link{k}.mass": mass,
+                           f"arm{a}.link{k}.com": length / 2, f"arm{a}.link{k}.inertia": mass * length * length / 12})
+    return values
+
+
+WANG_ROBOT = _wang_robot()
+# Wang's marked object for this robot: a 1.8 m x 0.3 m, 20 kg slab; grip points on the edge facing the
+# robot, 0.75 m either side of the centroid; approach along the object's +y (n_O); the last links point
+# along n_O when gripping (grip attitude pi/2 in the object frame), so a straight approach along n_O
+# reaches both grip points with the elbows out (q = (pi/2 +- asin(0.3), -+ asin(0.3))).
+WANG_OBJECT = {"object.mass": 20.0, "object.inertia": 20.0 * (1.8 ** 2 + 0.3 ** 2) / 12,
+               "object.outline": "-0.9,-0.15;0.9,-0.15;0.9,0.15;-0.9,0.15",
+               "object.grip1.x": -0.75, "object.grip1.y": -0.15, "object.grip1.theta": pi / 2,
+               "object.grip2.x": 0.75, "object.grip2.y": -0.15, "object.grip2.theta": pi / 2,
+               "object.approach": pi / 2}
+
+
+def _with_defaults(ports, values):
+    return tuple(Port(p.name, p.unit, p.description, values.get(p.name, p.start), p.kind) for p in ports)
+
+
+def _named(ports, keep):
+    return tuple(p for p in ports if keep(p.name))
+
+
+def robot_physical_parameters():
+    """The plant's physical robot parameters (same names), defaulting to our Wang robot (WANG_ROBOT)."""
+    physical = ("n_links", "base.mass", "base.inertia", "base.mount")
+    return _with_defaults(_named(plant_parameters(), lambda n: n.startswith(physical) or ".link" in n), WANG_ROBOT)
+
+
+def robot_geometry_parameters():
+    """The plant's robot geometry parameters (base rectangle, mounts, link lengths), Wang defaults."""
+    keep = ("n_links", "base.width", "base.height", "base.rect", "base.mount")
+    return _with_defaults(_named(plant_parameters(), lambda n: n.startswith(keep) or n.endswith(".length")),
+                          WANG_ROBOT)
+
+
+def object_parameters():
+    """The plant's object parameters (mass, inertia, outline, grips, approach), defaulting to WANG_OBJECT."""
+    keep = ("object.mass", "object.inertia", "object.outline", "object.grip", "object.approach")
+    return _with_defaults(_named(plant_parameters(), lambda n: n.startswith(keep)), WANG_OBJECT)
+
+
+MANEUVERS = {0: "rest (damp every rate to zero)", 1: "heading alignment (joints and base position held)",
+             2: "straight-line translation (attitude and joints held)", 3: "joint repositioning (base held)"}
+
+
+def maneuver_command():
+    """Supervisor -> maneuver controller: the active maneuver and the set-points of every variable."""
+    ids = ", ".join(f"{k} {v}" for k, v in MANEUVERS.items())
+    ports = [Port("maneuver", None, f"active elementary maneuver: {ids}", 0, "Integer"),
+             Port("setpoint.base.x", "m", "base centroid x set-point in I"),
+             Port("setpoint.base.y", "m", "base centroid y set-point in I"),
+             Port("setpoint.base.theta", "rad", "base attitude set-point (heading n_R = attitude + pi/2)")]
+    ports += [Port(f"setpoint.arm{a}.q{k}", "rad", f"set-point of joint {k} of arm {a}")
+              for a in ARMS for k in range(1, MAX_LINKS + 1)]
+    return tuple(ports)
+
+
+def robot_state_inputs():
+    """The plant's base and joint state outputs, as inputs (on-board measurements)."""
+    keep = ("base.", "arm")
+    return as_inputs(_named(plant_outputs(), lambda n: n.startswith(keep)))
+
+
+def maneuver_controller_inputs():
+    return robot_state_inputs() + maneuver_command()
+
+
+def maneuver_controller_outputs():
+    """Base force (body frame), base torque, joint torques: direct feedthrough of every Real input.
+
+    The torques are the computed-torque law evaluated at the state sampled at the communication point
+    (zero-order hold), so they depend directly on the state and set-point inputs; the plant has no
+    feedthrough, so the master evaluates plant -> controller in order without an algebraic loop.
+    """
+    inputs = tuple(p.name for p in maneuver_controller_inputs())
+    names = ("base.fx", "base.fy", "base.tau") + tuple(f"arm{a}.tau{k}" for a in ARMS for k in range(1, MAX_LINKS + 1))
+    return as_outputs(_named(plant_inputs(), lambda n: n in names), depends_on=inputs)
+
+
+def maneuver_gains():
+    """Gains of the elementary maneuvers (Wang eqs. 29-30: Kp, Kr) and of the holding laws."""
+    rows = [("heading", "heading alignment (Wang's Kp, Kr)", 1.0, 2.0),
+            ("translation", "straight-line translation", 0.64, 1.6),
+            ("joint", "joint repositioning", 4.0, 4.0),
+            ("hold", "held variables during any maneuver", 16.0, 8.0)]
+    ports = []
+    for key, what, kp, kr in rows:
+        ports += [Port(f"gain.{key}.kp", None, f"proportional gain Kp of {what}, 1/s2", kp),
+                  Port(f"gain.{key}.kr", "1/s", f"rate gain Kr of {what}", kr)]
+    ports.append(Port("gain.rest.kr", "1/s", "rate gain of the rest maneuver (every rate damped to zero)", 1.0))
+    return tuple(ports)
+
+
+def maneuver_controller_parameters():
+    return robot_physical_parameters() + maneuver_gains()

@@ -1,0 +1,176 @@
+"""Wang's computed-torque laws for the elementary maneuvers (sec. 4.2, eqs. 26-30) on a Pinocchio nominal model.
+
+Coordinates. Wang writes the robot's equations of motion (23), H(q) q'' + v(q, q') = u,
+in body-referenced coordinates q = (theta_1, theta_2, theta_1', theta_2', theta_0, x_0, y_0)
+of the shoulder O of arm 1, with the base force f_c in the body frame; his H is not
+symmetric, and (A-32) relates it to the symmetric mass matrix. Here the nominal model is
+the plant's own Pinocchio model (`components.dynamics.model.build_model`, built from this
+controller's parameters): generalized coordinates (x, y, theta_0) of the base *centroid* in
+I, then the joint angles; H is the symmetric `crba` matrix and v the `nonLinearEffects`
+vector; the base force is computed in I and turned into Wang's body-frame f_c at the end
+(`body_force`). The laws are the same: every maneuver prescribes the accelerations of all
+coordinates (zero or a PD law for the held ones, the maneuver's PD law for the moving
+ones) and solves (23) for u.
+
+Re-derived (the OCR text of eqs. 25-28 is garbled): with the joint angles and the base
+position held, (25) reads q'' = (0, 0, 0, 0, theta_0'', 0, 0) and q' = (0, 0, 0, 0, theta_0',
+0, 0); row 5 of (23) is then h_55 theta_0'' + v_5 = tau_c (26), the other rows
+h_i5 theta_0'' + v_i = u_i (27). Asking theta_0'' = Kp dtheta_0 + Kr dtheta_0' with
+dtheta_0 = theta_0^d - theta_0 gives (29) and (30), and for a constant theta_0^d the error
+obeys dtheta_0'' + Kr dtheta_0' + Kp dtheta_0 = 0. Wang holds the "base-centroid position"
+(sec. 4.2 text), so the heading turns about the centroid: the swept domain Gamma of
+sec. 4.1, drawn about the centroid, then contains the robot throughout the turn.
+"""
+import numpy as np
+import pinocchio as pin
+
+from components.dynamics.model import build_model, pack_configuration
+from components.dynamics.parameters import PlantParameters, default_signals
+from components.errors import ConfigurationError, InputError, require_finite
+from components.interfaces import ARMS, MANEUVERS, MAX_LINKS, maneuver_command, maneuver_gains, robot_state_inputs
+
+REST, HEADING, TRANSLATION, JOINTS = 0, 1, 2, 3
+MEASUREMENTS = tuple(p.name for p in robot_state_inputs())
+SETPOINTS = tuple(p.name for p in maneuver_command() if p.kind == "Real")
+
+
+def wrap_angle(angle):
+    """The angle mod 2 pi in [-pi, pi) (rad)."""
+    return (angle + np.pi) % (2 * np.pi) - np.pi
+
+
+def heading_acceleration(dtheta0, dtheta0_dot, K_p, K_r):
+    """Commanded base angular acceleration theta_0'' = Kp dtheta_0 + Kr dtheta_0', Wang eq. (29).
+
+    dtheta0 : theta_0^d - theta_0 (rad); dtheta0_dot : its rate (rad/s); K_p (1/s2), K_r (1/s).
+    """
+    return K_p * dtheta0 + K_r * dtheta0_dot
+
+
+def heading_torque(h55, v5, dtheta0, dtheta0_dot, K_p, K_r):
+    """Base control torque tau_c = v_5 + h_55 (Kp dtheta_0 + Kr dtheta_0'), Wang eq. (29).
+
+    h55 : H[theta_0, theta_0] (kg m2); v5 : bias torque on theta_0 (N m); other symbols as in
+    `heading_acceleration`. Returns tau_c (N m).
+    """
+    return v5 + h55 * heading_acceleration(dtheta0, dtheta0_dot, K_p, K_r)
+
+
+def holding_forces(h_i5, v_i, dtheta0, dtheta0_dot, K_p, K_r):
+    """Joint torques and base force that keep joints and base position still, Wang eq. (30).
+
+    u_i = v_i + h_i5 (Kp dtheta_0 + Kr dtheta_0'), i != 5.
+    h_i5 : (m,) column theta_0 of H without its row theta_0; v_i : (m,) the bias terms of those
+    rows; returns u_i, (m,) (N m for joints, N for the base position rows, in I here).
+    """
+    return np.asarray(v_i) + np.asarray(h_i5) * heading_acceleration(dtheta0, dtheta0_dot, K_p, K_r)
+
+
+def computed_torque(H, v, qdd):
+    """u = H(q) q''_d + v(q, q'), Wang eq. (23) solved for the input at prescribed accelerations.
+
+    Every elementary maneuver of sec. 4.2 is this with its own q''_d: (29)-(30) is the case
+    q''_d = (0, ..., theta_0'', 0, 0). H : (n, n) mass matrix; v : (n,) bias; qdd : (n,).
+    """
+    return H @ qdd + v
+
+
+def pd_acceleration(error, rate_error, K_p, K_r):
+    """q''_d = Kp e + Kr e' for a held or moving coordinate (the 'suitable linear law' of sec. 4.2)."""
+    return K_p * error + K_r * rate_error
+
+
+def body_force(f_I, theta0):
+    """Base force in the body frame, Wang's f_c = R(theta_0)^T f_I. f_I : (2,) in I (N); theta0 (rad)."""
+    c, s = np.cos(theta0), np.sin(theta0)
+    return np.array([c * f_I[0] + s * f_I[1], -s * f_I[0] + c * f_I[1]])
+
+
+class ManeuverControl:
+    """Computed-torque control of Wang's elementary maneuvers; implements the block protocol (stateless)."""
+
+    def __init__(self, params, gains):
+        self.params = params
+        self.gains = gains
+        self.model, self.layout = build_model(params.robot, params.object)
+        self.data = self.model.createData()
+        n = self.layout.n_links
+        self.q_names = tuple(f"arm{a}.q{k}" for a in ARMS for k in range(1, n + 1))
+        self.robot = slice(0, 3 + 2 * n)   # the object body of the model is not coupled: M is block diagonal
+
+    @classmethod
+    def from_parameters(cls, signals):
+        """Physical parameters named like the plant's (unknown ones at the plant defaults), and the gains."""
+        merged = default_signals()
+        merged.update({k: v for k, v in signals.items() if k in merged})
+        merged["grasped0"] = False
+        gains = {}
+        for port in maneuver_gains():
+            value = float(signals.get(port.name, port.start))
+            if not (np.isfinite(value) and value > 0):
+                raise ConfigurationError(f"{port.name} must be > 0, got {value!r}")
+            gains[port.name] = value
+        return cls(PlantParameters.from_signals(merged), gains)
+
+    # ------------------------------------------------------------------ the laws
+    def _state(self, s):
+        require_finite(s, MEASUREMENTS)
+        base = [s["base.x"], s["base.y"], s["base.theta"]]
+        rates = [s["base.vx"], s["base.vy"], s["base.omega"]]
+        q = pack_configuration(self.layout, base, [s[n] for n in self.q_names], [0.0, 0.0, 0.0])
+        v = pack_configuration(self.layout, rates, [s[n.replace(".q", ".qd")] for n in self.q_names], [0.0] * 3)
+        return q, v
+
+    def _setpoints(self, s):
+        base = [s["setpoint.base.x"], s["setpoint.base.y"], s["setpoint.base.theta"]]
+        return pack_configuration(self.layout, base, [s["setpoint." + n] for n in self.q_names], [0.0] * 3)
+
+    def desired_acceleration(self, maneuver, q, v, q_d):
+        """q''_d of the maneuver: its PD law on the moving coordinates, the holding law on the others."""
+        g = self.gains
+        if maneuver == REST:
+            return -g["gain.rest.kr"] * v
+        error = q_d - q
+        error[2] = wrap_angle(error[2])
+        moving = {HEADING: (slice(2, 3), "heading"), TRANSLATION: (slice(0, 2), "translation"),
+                  JOINTS: (slice(3, self.robot.stop), "joint")}[maneuver]
+        qdd = pd_acceleration(error, -v, g["gain.hold.kp"], g["gain.hold.kr"])
+        index, key = moving
+        qdd[index] = pd_acceleration(error[index], -v[index], g[f"gain.{key}.kp"], g[f"gain.{key}.kr"])
+        qdd[self.robot.stop:] = 0.0
+        return qdd
+
+    def torques(self, signals):
+        """Generalized forces u of the robot coordinates for the inputs (base force in I)."""
+        maneuver = int(signals["maneuver"])
+        if maneuver not in MANEUVERS:
+            raise InputError(f"input maneuver must be one of {sorted(MANEUVERS)}, got {maneuver}")
+        if maneuver != REST:
+            require_finite(signals, SETPOINTS)
+        q, v = self._state(signals)
+        qdd = self.desired_acceleration(maneuver, q, v, self._setpoints(signals) if maneuver != REST else q)
+        H = pin.crba(self.model, self.data, q)
+        H = np.triu(H) + np.triu(H, 1).T   # crba fills the upper triangle only
+        bias = pin.nonLinearEffects(self.model, self.data, q, v)
+        r = self.robot
+        return computed_torque(H[r, r], bias[r], qdd[r]), q
+
+    def outputs(self, signals):
+        u, q = self.torques(signals)
+        fx, fy = body_force(u[0:2], q[2])
+        out = {"base.fx": float(fx), "base.fy": float(fy), "base.tau": float(u[2])}
+        n = self.layout.n_links
+        for i, a in enumerate(ARMS):
+            for k in range(1, MAX_LINKS + 1):
+                out[f"arm{a}.tau{k}"] = float(u[3 + i * n + k - 1]) if k <= n else 0.0
+        return out
+
+    def step(self, signals, t, dt):
+        """Zero-order hold: the law evaluated at the sampled state is held over the step."""
+        return self.outputs(signals)
+
+    def get_state(self):
+        return {}
+
+    def set_state(self, state):
+        pass
