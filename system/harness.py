@@ -12,12 +12,12 @@ with a `time` column and one column per output, the first row at the start
 time. FMU state can be saved, restored and (de)serialized. A non-OK FMI status
 raises `FmuCallError` with the status and the FMU's log messages.
 """
-import shutil
+from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+
+from system.runtime import default_session
 
 STATUS = {0: "ok", 1: "warning", 2: "discard", 3: "error", 4: "fatal", 5: "pending"}
 
@@ -34,23 +34,23 @@ class FmuCallError(RuntimeError):
 class FmuHarness:
     """One instance of one FMU, initialized and ready to step."""
 
-    def __init__(self, path, parameters=None, start_time=0.0, instance_name="instance", initialize=True):
+    def __init__(self, path, parameters=None, start_time=0.0, instance_name="instance", initialize=True,
+                 session=None):
         """Instantiate and set `parameters`; with `initialize` False, stay in initialization mode
-        (inputs set and outputs read there are consistent at the start time) until `initialize()`."""
+        (inputs set and outputs read there are consistent at the start time) until `initialize()`.
+
+        The FMU is instantiated through a `system.runtime.Session` (the process-wide one by default),
+        which works around pythonfmu 0.7.0's instantiation bug and never unloads a library that the
+        interpreter still holds objects of.
+        """
         self.path = str(path)
-        self.description = read_model_description(self.path)
+        self.session = session or default_session()
+        self.description = self.session.model_description(self.path)
         self.variables = {v.name: v for v in self.description.modelVariables}
-        self._unzipped = extract(self.path)
-        self.log = []
         self._states = []
-        self._callback = fmi2CallbackLoggerTYPE(self._record)   # keep a reference: C holds the pointer
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = self._callback
-        callbacks.allocateMemory, callbacks.freeMemory = defaultCallbacks.allocateMemory, defaultCallbacks.freeMemory
-        self.fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=self._unzipped,
-                             modelIdentifier=self.description.coSimulation.modelIdentifier, instanceName=instance_name)
+        self._fatal = False
+        self.fmu, self._log = self.session.instantiate(Path(self.path), instance_name)
         self.time = start_time
-        self._call("fmi2Instantiate", self.fmu.instantiate, loggingOn=True, callbacks=callbacks)
         self._call("fmi2SetupExperiment", self.fmu.setupExperiment, startTime=start_time)
         self.set(parameters or {})
         self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
@@ -64,13 +64,17 @@ class FmuHarness:
         self.initialized = True
 
     # ------------------------------------------------------------------ plumbing
-    def _record(self, _env, _instance, status, _category, message):
-        self.log.append((STATUS.get(status, str(status)), message.decode("utf-8", "replace")))
+    @property
+    def log(self):
+        """The FMU's log messages so far, as (status, message) pairs."""
+        pairs = (line[1:].split("] ", 1) for line in self._log.lines)   # InstanceLog keeps "[STATUS] message"
+        return [(status.lower(), message) for status, message in pairs]
 
     def _call(self, name, function, *args, **kwargs):
         try:
             return function(*args, **kwargs)
         except FMICallException as err:
+            self._fatal |= err.status == 4
             raise FmuCallError(name, STATUS.get(err.status, str(err.status)), self.log) from None
 
     def _variable(self, name):
@@ -152,20 +156,19 @@ class FmuHarness:
 
     # ------------------------------------------------------------------ lifetime
     def close(self):
+        """Free saved states, terminate and free the instance (kept, as FMI asks, after fmi2Fatal)."""
         if self.fmu is None:
             return
-        # Free every saved state before the instance: with pythonfmu 0.7.0 a state left allocated when the
-        # library is unloaded was seen to corrupt the heap at process exit (about 1 run in 15).
-        for handle in self._states:
-            self.fmu.freeFMUState(handle)
+        if not self._fatal:
+            for handle in self._states:
+                self.fmu.freeFMUState(handle)
+            try:
+                self.fmu.terminate()
+            except FMICallException:
+                pass   # terminating after a fault may fail; freeing is what matters
         self._states.clear()
-        try:
-            self.fmu.terminate()
-        except FMICallException:
-            pass   # terminating after a fault is allowed to fail; freeing is what matters
-        self.fmu.freeInstance()
+        self.session.release(self.fmu, fatal=self._fatal)
         self.fmu = None
-        shutil.rmtree(self._unzipped, ignore_errors=True)
 
     def __enter__(self):
         return self
