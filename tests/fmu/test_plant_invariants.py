@@ -37,10 +37,11 @@ def test_free_floating_momentum_is_conserved(open_plant, plant_defaults, start):
     """Free-floating, free object, random joint torques for 20 s: momentum stays at its initial value.
 
     Bound 1e-8 of the largest single-body momentum (the issue's). Linear
-    momentum drifts by rounding only (~1e-15 per step, 2000 steps); angular
-    momentum with the integrator's global error on (q, v), measured ~1e-12
-    relative: both far inside. The recomputation from the outputs is exact
-    kinematics: it agrees to rounding.
+    momentum drifts by rounding only (~1e-16 per step, 2000 steps); angular
+    momentum with the integrator's global error on (q, v), which at rtol 1e-10
+    could reach ~1e-10 relative and measures ~2e-14: both far inside. The
+    recomputation from the outputs is exact kinematics: it agrees to rounding
+    (measured ~3e-15).
     """
     parameters = dict(FREE, **(MOVING_START if start == "moving" else {}))
     plant = open_plant(parameters, RELEASED)
@@ -55,7 +56,8 @@ def test_kinetic_energy_is_constant_without_torques(open_plant, grasped):
     """Zero inputs from a moving start, 20 s: kinetic energy constant to 1e-7 relative.
 
     Energy is quadratic in v: its drift follows the integrator's global error,
-    at rtol 1e-10 about 1e-11 relative after 2000 steps here. When grasped, the
+    bounded by ~rtol x steps = 2e-7 at worst and measured ~2e-15 (DOP853's
+    local error is far below its tolerance on this smooth motion). When grasped, the
     end-of-step projection removes constraint-violating velocity of order
     1e-12 m/s, which changes the energy in second order only. 1e-7 is the
     issue's bound.
@@ -121,9 +123,9 @@ def test_change_of_kinetic_energy_equals_work_of_torques(open_plant):
     KE(t) - KE(0) = W(t) at every output, to 1e-6 of the largest |W| in the run.
 
     With torques only, the work is exact from the samples (tau * delta q per
-    step), so what is left is the integrator's energy error, ~1e-11 relative
-    at rtol 1e-10 over 4000 steps at most. The issue's 1e-6 is far above what
-    is achievable (measured ~1e-14).
+    step), so what is left is the integrator's energy error, which is at most
+    ~rtol x steps = 4e-7 and measures ~2e-14. The issue's 1e-6 is far above
+    what is achievable.
     """
     check("KE change vs work of joint and base torques, relative to max |W|",
           energy_work_mismatch(open_plant, base_force=False), 1e-6)
@@ -199,9 +201,10 @@ def check_object_acceleration(rows, hold):
     The acceleration output at t_k is that at the end of the step, with the
     inputs of that step; within one hold of the inputs the velocity is smooth,
     so only stencils t_{k-2}..t_{k+2} inside one hold are used. The 4th-order
-    central difference has error h^4/30 |v^(5)| = 3e-10 |v^(5)| at h = 10 ms;
-    with |v^(5)| measured below ~10 here, and rounding of 1e-13 / h, the bound
-    is 1e-6 of the largest acceleration (a wrong sign or a missing term is O(1)).
+    central difference has error h^4/30 |v^(5)| = 3e-10 |v^(5)| at h = 10 ms,
+    plus rounding and projection noise of ~1e-13 / h; measured 5e-8 of the
+    largest acceleration, so the bound is 1e-6 (a wrong sign or a missing term
+    is O(1), and a one-step lag would be ~1e-2).
     """
     h = rows["time"][1] - rows["time"][0]
     worst, scale = 0.0, 0.0
