@@ -402,3 +402,52 @@ def maneuver_gains():
 
 def maneuver_controller_parameters():
     return robot_physical_parameters() + maneuver_gains()
+
+
+PHASES = {0: "not started", 1: "alignment", 2: "acquisition", 3: "task", 4: "done", -1: "aborted"}
+
+
+def supervisor_inputs():
+    """On-board measurements (sec. 3 (c)): base pose and rates, joints, the object's pose from vision, grasp state."""
+    keep = ("object.x", "object.y", "object.theta")
+    return robot_state_inputs() + as_inputs(_named(plant_outputs(), lambda n: n in keep or n == "grasped"))
+
+
+def supervisor_outputs():
+    """Phase, active maneuver, set-points, grasp, and diagnostics; none is direct feedthrough (set by each step)."""
+    phases = ", ".join(f"{k} {v}" for k, v in PHASES.items())
+    ports = [_out("phase", None, f"phase of Wang's strategy: {phases}", kind="Integer", start=0),
+             _out("grasp", None, "close the grippers (true during the final approach and while carrying)",
+                  kind="Boolean", start=False),
+             _out("retreat.case", None, "case (1-4) of sec. 4.1 used for the first retreat; 0 if none was needed",
+                  kind="Integer", start=0),
+             _out("plan.step", None, "number of maneuvers begun so far", kind="Integer", start=0),
+             _out("approach.dp1", "m", "||Delta p^1||: end-effector 1 to grip point 1, from measurements"),
+             _out("approach.dp2", "m", "||Delta p^2||: end-effector 2 to grip point 2, from measurements"),
+             _out("approach.dn", None, "||Delta n|| = ||n_R - n_O|| (unit vectors; 2 sin(angle / 2))"),
+             _out("clearance", "m", "exact distance between the robot's domain and the object (0 when touching)")]
+    command = as_outputs(maneuver_command())
+    return tuple(ports) + command
+
+
+def supervisor_settings():
+    """Tolerances and the task of the supervisor (Wang's eps_A, eps_bar; the destination pose)."""
+    rows = [("clearance.eps_A", "m", "clearance eps_A of eq. (5) between the swept domain Gamma and the object", 0.1),
+            ("clearance.eps_bar", "rad", "margin angle eps_bar of the joint-angle constraints (C2)", 0.05),
+            ("dest.x", "m", "destination of the object centroid, x in I", 0.0),
+            ("dest.y", "m", "destination of the object centroid, y in I", 0.0),
+            ("dest.theta", "rad", "destination attitude of the object", 0.0),
+            ("backaway.distance", "m", "length of the straight back-away after the release", 0.5),
+            ("tol.position", "m", "a maneuver is finished when every position error is below this", 1e-3),
+            ("tol.angle", "rad", "... and every angle error below this", 1e-3),
+            ("tol.speed", "m/s", "... and every base speed component below this", 1e-3),
+            ("tol.rate", "rad/s", "... and every angular rate below this", 1e-3),
+            ("tol.still", None, "rate bound (m/s and rad/s) before the release: the object must not drift", 1e-4),
+            ("start_time", "s", "time at which the supervisor starts (phase 0 before)", 0.0)]
+    return tuple(Port(n, u, d, v) for n, u, d, v in rows)
+
+
+def supervisor_parameters():
+    keep = lambda n: not n.startswith(("object.mass", "object.inertia"))  # noqa: E731
+    capture = _named(plant_parameters(), lambda n: n.startswith("capture."))
+    return robot_geometry_parameters() + _named(object_parameters(), keep) + capture + supervisor_settings()
