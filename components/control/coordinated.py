@@ -19,6 +19,7 @@ number (an FMU reports it as fmi2Discard with that message), rather than
 failing inside an output read.
 """
 from dataclasses import dataclass
+from operator import itemgetter
 
 import numpy as np
 
@@ -32,6 +33,11 @@ STATE = tuple(p.name for p in coordinated_state_inputs())
 WRENCHES = tuple(p.name for p in coordinated_wrench_inputs())
 DESIRED = tuple(p.name for p in desired_motion())
 _TWIST = ("x", "y", "theta", "vx", "vy", "omega")
+_INTERNAL = tuple(f"internal{a}.{c}" for a in ARMS for c in ("fx", "fy", "mz"))
+_INTERNAL_CMD = tuple(f"internal_cmd{a}.{c}" for a in ARMS for c in ("fx", "fy", "mz"))
+_COMMAND = ("command.ax", "command.ay", "command.alpha")
+_read_state, _read_wrenches = itemgetter(*STATE), itemgetter(*WRENCHES)
+_read_object, _read_desired = itemgetter(*(f"object.{c}" for c in _TWIST)), itemgetter(*DESIRED)
 
 
 @dataclass(frozen=True)
@@ -93,6 +99,9 @@ class CoordinatedControl:
         self.F_I_d = np.array(params.F_I_d)
         self.cond_grasp = grasp_condition(params.object)
         self._cached = (None, None)
+        n = self.n_links
+        self._torque_names = tuple(f"arm{a}.tau{k}" for a in ARMS for k in range(1, n + 1))
+        self._unused = {f"arm{a}.tau{k}": 0.0 for a in ARMS for k in range(n + 1, MAX_LINKS + 1)}
 
     @classmethod
     def from_parameters(cls, signals):
@@ -109,7 +118,7 @@ class CoordinatedControl:
 
     def law(self, signals):
         """`LawTerms` at the measured state, evaluated once per distinct state."""
-        key = tuple(signals[n] for n in STATE)
+        key = _read_state(signals)
         if self._cached[0] != key:
             self._cached = (key, law_terms(self.nominal.terms(*self.state(signals)), self.cond_grasp,
                                                 self.params.condition_max))
@@ -131,8 +140,8 @@ class CoordinatedControl:
 
     def commanded_acceleration(self, signals):
         """Servo acceleration of eq. (19) from the desired motion and the measured object motion, (3,)."""
-        X, V = (np.array([signals[f"object.{c}"] for c in cs]) for cs in (_TWIST[:3], _TWIST[3:]))
-        X_d, V_d, A_d = (np.array([signals[n] for n in DESIRED[i:i + 3]]) for i in (0, 3, 6))
+        X, V = np.reshape(_read_object(signals), (2, 3))
+        X_d, V_d, A_d = np.reshape(_read_desired(signals), (3, 3))
         return zhao.servo_acceleration(X_d, V_d, A_d, X, V, (self.params.gains.kp, self.params.gains.kv))
 
     def torque(self, law, acceleration):
@@ -147,19 +156,25 @@ class CoordinatedControl:
         law = self.law(signals)
         acceleration = self.commanded_acceleration(signals)
         tau = self.torque(law, acceleration)
-        F_I = law.P_N @ np.array([signals[n] for n in WRENCHES])
+        F_I = law.P_N @ np.array(_read_wrenches(signals))
         F_cmd = law.P_N @ (self.F_I_d + self.params.gains.ki * self.z)
-        return _outputs(tau.reshape(2, self.n_links), F_I, F_cmd, acceleration, law)
+        out = dict(zip(self._torque_names, tau.tolist()), **self._unused)
+        out.update(zip(_INTERNAL, F_I.tolist()))
+        out.update(zip(_INTERNAL_CMD, F_cmd.tolist()))
+        out.update(zip(_COMMAND, acceleration.tolist()))
+        out["condition.Je"], out["condition.grasp"], out["singular"] = law.cond_Je, law.cond_grasp, law.singular
+        return out
 
     def step(self, signals, t, dt):
-        require_finite(signals, STATE + WRENCHES + DESIRED)
+        if not np.isfinite(_read_state(signals) + _read_wrenches(signals) + _read_desired(signals)).all():
+            require_finite(signals, STATE + WRENCHES + DESIRED)   # names the first culprit
         law = self.law(signals)
         if law.singular:
             raise SingularConfiguration(
                 f"condition number of J_e {law.cond_Je:.3g}, of J_ce {law.cond_grasp:.3g}, above condition.max = "
                 f"{self.params.condition_max:g} at t = {t:.9g} s: the arms are at a singular configuration of the "
                 "closed chain")
-        self.z = self.z + dt * zhao.internal_force_error(self.F_I_d, law.P_N, np.array([signals[n] for n in WRENCHES]))
+        self.z = self.z + dt * zhao.internal_force_error(self.F_I_d, law.P_N, np.array(_read_wrenches(signals)))
         return self.outputs(signals)
 
     def get_state(self):
@@ -168,15 +183,3 @@ class CoordinatedControl:
     def set_state(self, state):
         self.z = np.array(state["z"], dtype=float)
 
-
-def _outputs(tau, F_I, F_cmd, acceleration, law):
-    out = {f"arm{a}.tau{k}": 0.0 for a in ARMS for k in range(1, MAX_LINKS + 1)}
-    for a, row in zip(ARMS, tau):
-        out.update({f"arm{a}.tau{k}": float(value) for k, value in enumerate(row, start=1)})
-    for i, a in enumerate(ARMS):
-        for j, c in enumerate(("fx", "fy", "mz")):
-            out[f"internal{a}.{c}"] = float(F_I[3 * i + j])
-            out[f"internal_cmd{a}.{c}"] = float(F_cmd[3 * i + j])
-    out["command.ax"], out["command.ay"], out["command.alpha"] = map(float, acceleration)
-    out["condition.Je"], out["condition.grasp"], out["singular"] = law.cond_Je, law.cond_grasp, law.singular
-    return out

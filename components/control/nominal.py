@@ -2,10 +2,22 @@
 
 The model is the plant's (`components.dynamics.model.build_model`), built from
 the controller's parameters, which may differ from the plant's (model
-mismatch). Every term is one Pinocchio call or a reading of its results;
-time-derivative terms are exact: Pinocchio's classical accelerations and
-centroidal momentum rate evaluated at zero generalized acceleration give
-J-dot v and P-dot v (no finite differences).
+mismatch). Every term is a Pinocchio call or a reading of its results;
+time-derivative terms are exact, never finite differences:
+
+- J-dot v of the hands: Pinocchio's classical frame accelerations after
+  forward kinematics at zero generalized acceleration;
+- the total momentum P v and its rate P-dot v: read from the floating-base
+  rows of the mass matrix and of the bias forces. The base and the object
+  are each a PX -> PY -> RZ chain whose RZ axis passes through the body's
+  centroid, so the generalized momenta conjugate to (x, y, theta) are the
+  subtree's linear momentum and its angular momentum about that centroid,
+  and the bias forces on those rows (RNEA at zero acceleration) are the
+  wrench the joint transmits, i.e. the rate of the subtree's momentum, with
+  the moment taken about the (momentarily fixed) point on the axis: moving
+  it to the origin of I adds p x f. tests/model
+  cross-checks both against `computeCentroidalMap` and
+  `computeCentroidalMomentumTimeVariation`.
 """
 from dataclasses import dataclass
 
@@ -40,12 +52,12 @@ class RigidBodyTerms:
     v: np.ndarray
 
 
-def momentum_about_origin(linear, angular_at_com, com):
-    """(px, py, L_O) from linear momentum rows and angular momentum about the centre of mass: L_O = L_G + c x p.
+def momentum_about_origin(rows, point):
+    """(px, py, L_O) rows from (px, py, L about `point`) rows of a floating body's subtree: L_O = L_p + p x (px, py).
 
-    The same transport holds for the rates at zero acceleration, because c-dot x p = 0 (c-dot = p / m).
+    rows : (3, k) generalized momenta (or their rates) conjugate to a PX -> PY -> RZ chain; point : (x, y) of its axis.
     """
-    return np.vstack((linear[0], linear[1], angular_at_com + com[0] * linear[1] - com[1] * linear[0]))
+    return np.vstack((rows[:2], rows[2] + point[0] * rows[1] - point[1] * rows[0]))
 
 
 class NominalModel:
@@ -56,6 +68,7 @@ class NominalModel:
         self.data = self.model.createData()
         self.nr = self.layout.object.start
         self._zero = np.zeros(self.model.nv)
+        self._upper = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool))
 
     def configuration(self, base, q_arms, obj):
         """Generalized coordinates (or velocities) from base (3,), joints (2N,) and object (3,)."""
@@ -65,18 +78,16 @@ class NominalModel:
         """All `RigidBodyTerms` at (q, v)."""
         model, data, nr, lay = self.model, self.data, self.nr, self.layout
         M = pin.crba(model, data, q)
-        M = np.triu(M) + np.triu(M, 1).T              # crba fills the upper triangle only
-        n = pin.nonLinearEffects(model, data, q, v)
-        A_g = pin.computeCentroidalMap(model, data, q)
-        P = momentum_about_origin(A_g[:2], A_g[5], data.com[0])
-        pin.computeCentroidalMomentumTimeVariation(model, data, q, v, self._zero)   # also kinematics with a = 0
-        P_dot_v = momentum_about_origin(data.dhg.linear[:2, None], data.dhg.angular[2:], data.com[0]).ravel()
+        M = np.where(self._upper, M, M.T)            # crba fills the upper triangle only
+        n = pin.rnea(model, data, q, v, self._zero)  # bias forces (rnea leaves data.oMi as it was)
+        pin.forwardKinematics(model, data, q, v, self._zero)
         pin.updateFramePlacements(model, data)
         J_h_dot_v = np.concatenate([pin.getFrameClassicalAcceleration(model, data, ee, _LWA).vector[_PLANAR_ROWS]
                                     for ee in lay.ee_frames])
-        pin.computeJointJacobians(model, data, q)
+        pin.computeJointJacobians(model, data)       # on the placements just computed
         J_h = np.vstack([pin.getFrameJacobian(model, data, ee, _LWA)[_PLANAR_ROWS, :nr] for ee in lay.ee_frames])
-        centroid = q[lay.object][:2]
-        r = np.array([data.oMf[g].translation[:2] - centroid for g in lay.grip_frames])
         obj = lay.object
+        P = np.hstack((momentum_about_origin(M[:3, :nr], q[:2]), momentum_about_origin(M[obj, obj], q[obj])))
+        P_dot_v = momentum_about_origin(n[:3, None], q[:2]).ravel() + momentum_about_origin(n[obj, None], q[obj]).ravel()
+        r = np.array([data.oMf[g].translation[:2] for g in lay.grip_frames]) - q[obj][:2]
         return RigidBodyTerms(M[:nr, :nr], n[:nr], M[obj, obj], n[obj], J_h, J_h_dot_v, P, P_dot_v, r, v)

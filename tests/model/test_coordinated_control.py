@@ -261,3 +261,22 @@ def test_nominal_model_follows_its_own_parameters():
     plant, signals = grasped_plant(*STATES["turned base, moving"], nominal)
     sig = controller_signals(plant.outputs(signals))
     assert np.abs(heavier.law(sig).A_c - nominal.law(sig).A_c).max() > 0.1
+
+
+@pytest.mark.parametrize("name", list(STATES)[1:])
+def test_momentum_terms_against_pinocchio_centroidal_algorithms(controller, name):
+    """P and P-dot v read from the floating-base rows of crba and rnea equal Pinocchio's centroidal momentum
+    algorithms moved to the origin (L_O = L_G + c x p; c-dot x p = 0 for the rate): independent algorithms."""
+    import pinocchio as pin
+    plant, _ = grasped_plant(*STATES[name], controller)
+    q, v = plant.x[:plant.nv], plant.x[plant.nv:]
+    t = controller.nominal.terms(q, v)
+    model, data = controller.nominal.model, controller.nominal.model.createData()
+    A_g = pin.computeCentroidalMap(model, data, q)
+    c = data.com[0]
+    P = np.vstack((A_g[0], A_g[1], A_g[5] + c[0] * A_g[1] - c[1] * A_g[0]))
+    pin.computeCentroidalMomentumTimeVariation(model, data, q, v, np.zeros(model.nv))
+    f, tau = data.dhg.linear, data.dhg.angular[2]
+    assert np.abs(t.P - P).max() < 1e-12
+    assert np.abs(t.P_dot_v - [f[0], f[1], tau + c[0] * f[1] - c[1] * f[0]]).max() < 1e-12
+    assert np.abs(t.P @ v).max() < 1e-12     # and the state's momentum is zero
