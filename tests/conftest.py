@@ -22,6 +22,7 @@ reference (an entry in a list) would be released at the end of the session
 and free the namespace under the module, which crashes the garbage collector.
 """
 import ctypes
+import re
 import subprocess
 import sys
 import zipfile
@@ -29,7 +30,8 @@ from pathlib import Path
 
 import pytest
 
-import components  # noqa: F401  (import the tree's package first, never an FMU's bundled copy)
+import components  # (import the tree's package first, never an FMU's bundled copy)
+from components.fmu.bundle import source_digest
 from system.harness import FmuHarness
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -78,6 +80,8 @@ class _EntryModuleKeeper:
     def before_instantiate(self, fmu_path):
         with zipfile.ZipFile(fmu_path) as archive:
             module_name = archive.read("resources/slavemodule.txt").decode().strip()
+            entry = archive.read(f"resources/{module_name}.py").decode()
+        _require_same_sources(fmu_path, entry)
         if module_name not in sys.modules:
             resources = self.folder / module_name
             with zipfile.ZipFile(fmu_path) as archive:
@@ -88,6 +92,20 @@ class _EntryModuleKeeper:
             finally:
                 sys.path.remove(str(resources / "resources"))
         ctypes.pythonapi.Py_IncRef(ctypes.py_object(sys.modules[module_name].__dict__))
+
+
+def _require_same_sources(fmu_path, entry_script):
+    """Fail clearly when components/ changed since the FMU was built.
+
+    The entry script checks the digest of the imported `components` at every
+    fmi2Instantiate (components/fmu/bundle.py); when someone edits the tree
+    during a test run, instantiation fails with an opaque pythonfmu message.
+    """
+    built = re.search(r'require_bundle\("([0-9a-f]{64})"', entry_script)
+    now = source_digest(Path(components.__file__).parent)
+    if built and built.group(1) != now:
+        pytest.fail(f"{Path(fmu_path).name} was built from components {built.group(1)[:12]}, but components/ now "
+                    f"has {now[:12]}: the tree changed during the test run; rerun")
 
 
 @pytest.fixture(scope="session")
