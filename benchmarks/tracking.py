@@ -1,6 +1,6 @@
 """Benchmark: the 10 s `tracking` co-simulation against the same equations stepped in one Python loop.
 
-    python benchmarks/tracking.py [--stop-time 10] [--step 0.01] [--repeat 3]
+    python benchmarks/tracking.py [--stop-time 10] [--step 0.01] [--repeat 5]
 
 Measures, side by side in this one process (best of `--repeat`):
   * the master (`system.execution.run` of system/systems/tracking.toml on FMUs
@@ -74,7 +74,11 @@ class Timed:
 
 
 def per_fmu(folder, stop, step):
-    """Seconds per step inside each FMU, in the master's order (plant, trajectory, controller; doSteps)."""
+    """Seconds per step inside each FMU, in the master's order (plant, trajectory, controller; doSteps).
+
+    The `Session` instantiates: it compensates pythonfmu 0.7.0's entry-module refcount bug on every
+    instantiation after the first, as the master does.
+    """
     session = Session()
     fmus = {n: Timed(session, folder / f"{n}.fmu", n) for n in NAMES}
     plant, trajectory, ctrl = (fmus[n] for n in NAMES)
@@ -132,14 +136,18 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--stop-time", type=float, default=10.0)
     parser.add_argument("--step", type=float, default=0.01)
-    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args(argv)
     folder = Path(tempfile.mkdtemp(prefix="bench_tracking_"))
     toml = build(folder)
     steps = int(round(args.stop_time / args.step))
-    costs = per_fmu(folder, args.stop_time, args.step)   # first: later instantiations go through the session
-    cosim = min((cosimulation(toml, args.stop_time, args.step) for _ in range(args.repeat)), key=lambda r: r[0])
-    mono = min((monolithic(args.stop_time, args.step) for _ in range(args.repeat)), key=lambda r: r[0])
+    runs = [per_fmu(folder, args.stop_time, args.step) for _ in range(args.repeat)]
+    costs = {name: min(r[name] for r in runs) for name in NAMES}
+    cosims, monos = [], []
+    for _ in range(args.repeat):   # interleaved, so that a change of machine load hits both alike
+        cosims.append(cosimulation(toml, args.stop_time, args.step))
+        monos.append(monolithic(args.stop_time, args.step))
+    cosim, mono = min(cosims, key=lambda r: r[0]), min(monos, key=lambda r: r[0])
     wall, summary = cosim
     print(f"tracking, {args.stop_time:g} s at {args.step * 1e3:g} ms ({steps} steps), best of {args.repeat}")
     print(f"  co-simulation (master, Jacobi): {wall:.3f} s wall, real-time factor {args.stop_time / wall:.1f}, "
