@@ -103,6 +103,7 @@ class Session:
             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance)
         slave.instanceName = instance
         _keep_entry_module(unpacked.directory)
+        _guard_library_teardown(slave)
         log = InstanceLog(instance)
         slave.instantiate(callbacks=log.callbacks, loggingOn=True)
         slave.unpacked = unpacked
@@ -168,6 +169,32 @@ def _keep_entry_module(directory):
         finally:
             sys.path.remove(resources)
     ctypes.pythonapi.Py_IncRef(ctypes.py_object(sys.modules[name].__dict__))
+
+
+_guarded_libraries = set()
+
+
+def _guard_library_teardown(slave):
+    """Work around pythonfmu 0.7.0's use-after-free when the process exits with its library loaded.
+
+    Its library keeps a static `std::shared_ptr<PyState>` and also resets it
+    from a `__attribute__((destructor))` function, which runs after the C++
+    static destructors have freed the PyState: valgrind shows an invalid read
+    in `finalizePythonInterpreter` of a block freed by the exit handlers, and
+    the heap corruption it causes aborts the process at exit ("corrupted
+    double-linked list", seen in about 1 run in 15, and every time for some
+    heap layouts). Calling the library's exported `finalizePythonInterpreter`
+    from a Python atexit handler, while everything is alive, empties the
+    shared pointer first, so both later resets are no-ops. It only drops the
+    global reference: live instances keep theirs.
+    """
+    library = getattr(slave, "dll", None)
+    teardown = getattr(library, "finalizePythonInterpreter", None) if library is not None else None
+    if teardown is None or id(library) in _guarded_libraries:
+        return
+    _guarded_libraries.add(id(library))
+    teardown.restype = None
+    atexit.register(teardown)
 
 
 _default = None
