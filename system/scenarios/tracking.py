@@ -19,6 +19,15 @@ BASE_BOX = (3.0, 1.0)                   # base rectangle (geometry only), m
 OBJECT_BOX = (1.0, 0.2)                 # the plant's default object outline, m
 AXES = ("x", "y", "theta")
 SNAPSHOTS = 5
+# The controller's nominal masses and inertias (its defaults = the plant's), for the model-mismatch cases.
+NOMINAL = {"base.mass": 100.0, "base.inertia": 200.0, "object.mass": 10.0, "object.inertia": 15.0,
+           **{f"arm{a}.link{k}.{q}": value for a in (1, 2)
+              for k, (mass, inertia) in enumerate(((15.0, 0.3), (10.0, 0.2), (5.0, 0.1)), start=1)
+              for q, value in (("mass", mass), ("inertia", inertia))}}
+variants = {   # python -m system run tracking --case heavy: the controller's model 10 % heavier than the plant
+    "heavy": {"parameters": {f"controller.{name}": 1.1 * value for name, value in NOMINAL.items()}},
+    "light": {"parameters": {f"controller.{name}": 0.9 * value for name, value in NOMINAL.items()}},
+}
 
 
 def analytic_error(t, e0, e0_dot):
@@ -69,6 +78,8 @@ def metrics(data):
         "base_peak_attitude_change_rad": float(np.abs(base[:, 2] - base[0, 2]).max()),
         "momentum_drift": float(np.abs(momentum - momentum[0]).max()),
         "constraint_residual_max_m": float(np.max(data["plant.constraint.residual"])),
+        "steady_error_after_7s": dict(zip(AXES, map(float, np.abs(e[t >= 7.0]).max(axis=0)))) if t[-1] >= 7.0 else None,
+        "steady_internal_force_after_7s_N": float(F_I[t >= 7.0].max()) if t[-1] >= 7.0 else None,
         "reference": f"e'' + {KV} e' + {KP} e = 0 and |F_I(0)| exp(-{KI} t) (the system's gains)",
     }
 

@@ -71,3 +71,12 @@ def test_scenario_reference_is_the_analytic_solution():
     e_ddot = (e[2:] - 2 * e[1:-1] + e[:-2]) / h ** 2
     assert np.abs(e_ddot + tracking.KV * e_dot[1:-1] + tracking.KP * e[1:-1]).max() < 1e-3
     assert e[0] == pytest.approx([0.2, -0.1, 0.05]) and e_dot[0] == pytest.approx([0.0, 0.3, -0.1], abs=1e-3)
+
+
+def test_mismatch_cases_scale_every_mass_and_inertia():
+    """--case heavy / light: the controller's 16 masses and inertias 10 % off (the plant keeps the paper's)."""
+    from system.scenarios import variant
+    heavy, light = variant("tracking", "heavy")["parameters"], variant("tracking", "light")["parameters"]
+    assert len(heavy) == 16 and heavy["controller.base.mass"] == pytest.approx(110.0)
+    assert light["controller.arm2.link3.inertia"] == pytest.approx(0.09)
+    assert all(name.startswith("controller.") for name in heavy)
