@@ -16,6 +16,7 @@ row with status "failed" and its error; the campaign goes on. Ctrl-C stops it
 and keeps the rows that finished. The same seed gives the same draws and the
 same table whatever the number of workers (see `system.vary`).
 """
+import logging
 import math
 import time as clock
 from dataclasses import dataclass, field
@@ -124,8 +125,15 @@ def run_one(description, run_index, parameters, stop_time=None, step=None):
     return row
 
 
-def _numeric(metrics):
-    return {k: float(v) for k, v in metrics.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
+def _numeric(metrics, prefix=""):
+    """The numeric metrics, nested dicts flattened to 'name.key' (strings and lists are left out)."""
+    flat = {}
+    for key, value in metrics.items():
+        if isinstance(value, dict):
+            flat.update(_numeric(value, f"{prefix}{key}."))
+        elif isinstance(value, (int, float)) and not isinstance(value, bool):
+            flat[f"{prefix}{key}"] = float(value)
+    return flat
 
 
 def campaign(system_or_description, runs, vary=(), seed=0, client=None, workers=2, serial=False,
@@ -168,7 +176,8 @@ def _run_on_dask(description, draws, table, client, workers, stop_time, step, ba
     from distributed import Client, LocalCluster, as_completed
     own = None
     if client is None:
-        own = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        own = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                           silence_logs=logging.WARNING)
         client = Client(own)
     elif isinstance(client, str):
         client = Client(client)

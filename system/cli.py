@@ -5,6 +5,8 @@
     python -m system validate          # fmpy's validate_fmu on every FMU in fmus/
     python -m system list              # the systems in system/systems/
     python -m system export NAME --ssp FILE.ssp
+    python -m system campaign NAME --runs N [--seed S] [--vary INST.PARAM=DIST ...] [--scheduler ADDRESS]
+                                   [--workers K] [--serial] [--out DIR] [--stop-time T] [--step H]
 
 NAME is a system of system/systems/ or the path of a .toml, .ssd or .ssp
 file. Expected errors (bad description, wiring, FMU fault) print one message
@@ -42,6 +44,18 @@ def build_parser():
     export = commands.add_parser("export", help="export a system as SSP")
     export.add_argument("name")
     export.add_argument("--ssp", type=Path, required=True, help="archive to write")
+    campaign = commands.add_parser("campaign", help="many runs with perturbed parameters, on Dask")
+    campaign.add_argument("name", help="system name or .toml/.ssd/.ssp path")
+    campaign.add_argument("--runs", type=int, required=True)
+    campaign.add_argument("--seed", type=int, default=0)
+    campaign.add_argument("--vary", action="append", default=[], metavar="INST.PARAM=DIST",
+                          help="e.g. plant.base.mass=normal(100,5), controller.*.mass=scale(uniform(0.9,1.1))")
+    campaign.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    campaign.add_argument("--workers", type=int, default=2, help="worker processes of the local cluster")
+    campaign.add_argument("--serial", action="store_true", help="run in this process, without Dask")
+    campaign.add_argument("--out", type=Path, help="output folder (default: out/NAME-campaign)")
+    campaign.add_argument("--stop-time", type=float)
+    campaign.add_argument("--step", type=float, help="base communication step")
     return parser
 
 
@@ -49,7 +63,9 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(name)s: %(message)s")
     try:
-        return {"run": cmd_run, "validate": cmd_validate, "list": cmd_list, "export": cmd_export}[args.command](args)
+        commands = {"run": cmd_run, "validate": cmd_validate, "list": cmd_list, "export": cmd_export,
+                    "campaign": cmd_campaign}
+        return commands[args.command](args)
     except (DescriptionError, WiringError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -120,3 +136,18 @@ def cmd_export(args):
     path = export_ssp(description, args.ssp)
     print(f"wrote {path} ({len(description.elements)} components)")
     return 0
+
+
+def cmd_campaign(args):
+    from system.campaign import campaign
+    if args.runs < 1:
+        raise DescriptionError(f"--runs must be >= 1, got {args.runs}")
+    description = system.load_system(args.name)
+    out = args.out or Path("out") / f"{description.name}-campaign"
+    table = campaign(description, args.runs, args.vary, seed=args.seed, client=args.scheduler, workers=args.workers,
+                     serial=args.serial, stop_time=args.stop_time, step=args.step, out_dir=out, progress=True)
+    failed = sum(row["status"] != "ok" for row in table.rows)
+    state = "interrupted: " if table.interrupted else ""
+    print(f"{description.name} campaign: {state}{len(table.rows)} of {args.runs} runs done, {failed} failed; "
+          f"table and plots in {out}")
+    return 130 if table.interrupted else 0
