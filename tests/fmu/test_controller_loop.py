@@ -38,8 +38,11 @@ def _refs(harness, names):
     return [harness.variables[n].valueReference for n in names]
 
 
-def closed_loop(open_fmu, fmus, h, stop, controller_parameters=None):
-    """Run the loop; rows of time, RECORD (plant) and INTERNAL (controller: P_N of the measured wrenches)."""
+def closed_loop(open_fmu, fmus, h, stop, controller_parameters=None, delay=False):
+    """Run the loop; rows of time, RECORD (plant) and INTERNAL (controller: P_N of the measured wrenches).
+
+    delay : feed the controller the previous sample's measurement (a one-step delay, the wrong ordering).
+    """
     plant = open_fmu(fmus["DualArmPlant"], instance_name="plant", initialize=False)
     trajectory = open_fmu(fmus["ObjectTrajectory"], instance_name="trajectory")
     ctrl = open_fmu(fmus["CoordinatedController"], instance_name="controller", parameters=controller_parameters or {},
@@ -48,9 +51,12 @@ def closed_loop(open_fmu, fmus, h, stop, controller_parameters=None):
     c_tau, p_tau, p_rec, c_int = _refs(ctrl, TAU), _refs(plant, TAU), _refs(plant, RECORD), _refs(ctrl, INTERNAL)
     n = int(round(stop / h))
     rows = np.empty((n + 1, 1 + len(RECORD) + len(INTERNAL)))
+    previous = None
     for k in range(n + 1):
         t = k * h
-        ctrl.fmu.setReal(c_meas, plant.fmu.getReal(p_meas))
+        measured = plant.fmu.getReal(p_meas)
+        ctrl.fmu.setReal(c_meas, previous if delay and previous is not None else measured)
+        previous = measured
         ctrl.fmu.setReal(c_xd, trajectory.fmu.getReal(t_xd))
         plant.fmu.setReal(p_tau, ctrl.fmu.getReal(c_tau))
         if k == 0:    # initialization mode: the plant's wrenches at t0 follow the torques just set
@@ -107,6 +113,12 @@ def test_convergence_to_the_analysis_is_first_order(open_fmu, fmus):
     for coarse, fine in zip(table, table[1:]):
         for a, b in zip(coarse, fine):
             assert 1.5 < a / b < 2.5, table
+
+
+def test_a_one_step_delay_would_break_the_analysis(open_fmu, fmus):
+    """The ordering matters: fed the previous sample, the error leaves the analysis by about 12 % of e0 (NOTES.md)."""
+    object_dev, _ = deviations(closed_loop(open_fmu, fmus, 0.01, 2.0, delay=True))
+    assert 10.0 < object_dev < 14.0
 
 
 @pytest.mark.slow
