@@ -116,13 +116,21 @@ def run_one(description, run_index, parameters, stop_time=None, step=None):
     try:
         result = system.run(description.with_overrides(parameters), stop_time=stop_time, step=step,
                             session=_WORKER_SESSION)
-        row.update(status="ok", metrics=_numeric(result.summary.get("metrics", {})))
+        row.update(status="ok", metrics=_numeric(result.summary.get("metrics") or _final_values(result.data)))
     except MasterError as err:
         partial = getattr(err, "result", None)
         metrics = _numeric(partial.summary.get("metrics", {})) if partial is not None else {}
-        row.update(status="failed", error=str(err).splitlines()[0][:500], metrics=metrics)
+        lines = [line.strip() for line in str(err).splitlines() if line.strip()]
+        row.update(status="failed", error=" | ".join(lines)[:1000], metrics=metrics)
     row["wall_time"] = clock.perf_counter() - started
     return row
+
+
+def _final_values(data):
+    """Without scenario metrics, a run's metrics are the last values of its recorded variables."""
+    if data is None or not len(data):
+        return {}
+    return {f"final.{name}": float(data[name][-1]) for name in data.dtype.names if name != "time"}
 
 
 def _numeric(metrics, prefix=""):

@@ -1,0 +1,68 @@
+"""Campaign throughput: runs per minute with 1 and 2 Dask workers, and the machinery's per-run overhead.
+
+    python benchmarks/campaign.py [--system tracking] [--runs 8] [--stop-time 2.0]
+
+Measured side by side in one invocation (these machines are noisy):
+- a bare serial loop of `system.run` in this process, one Session (the floor),
+- `campaign(..., serial=True)` (the same loop plus parameter draws and table rows),
+- `campaign` on a local Dask cluster of 1 worker process and of 2 (cluster start-up excluded:
+  a warm-up campaign runs first on the same cluster).
+Prints runs per minute, the 2-worker / 1-worker ratio (target >= 1.8 on 2 cores) and the
+overhead per run of the campaign machinery against the bare loop.
+"""
+import argparse
+import time
+
+import system
+from system.campaign import campaign, plan
+
+VARY = ["controller.arm?.link[123].mass=scale(uniform(0.9, 1.1))", "plant.object.x0=uniform(1.45, 1.55)"]
+
+
+def bare_loop(description, draws, stop_time):
+    session = system.Session()
+    started = time.perf_counter()
+    for parameters in draws:
+        system.run(description.with_overrides(parameters), stop_time=stop_time, session=session)
+    return time.perf_counter() - started
+
+
+def on_cluster(description, runs, stop_time, workers):
+    from distributed import Client, LocalCluster
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=40) as cluster, Client(cluster) as client:
+        campaign(description, workers, VARY, seed=99, client=client, stop_time=stop_time)  # warm-up: FMUs loaded
+        started = time.perf_counter()
+        table = campaign(description, runs, VARY, seed=1, client=client, stop_time=stop_time)
+        wall = time.perf_counter() - started
+    assert all(r["status"] == "ok" for r in table.rows), [r.get("error") for r in table.rows]
+    return wall
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--system", default="tracking")
+    parser.add_argument("--runs", type=int, default=8)
+    parser.add_argument("--stop-time", type=float, default=2.0)
+    args = parser.parse_args()
+    description = system.load_system(args.system)
+    _, draws = plan(description, VARY, args.runs, seed=1)
+    bare_loop(description, draws[:1], args.stop_time)   # warm-up: extraction, imports
+    bare = bare_loop(description, draws, args.stop_time)
+    started = time.perf_counter()
+    campaign(description, args.runs, VARY, seed=1, serial=True, stop_time=args.stop_time)
+    serial = time.perf_counter() - started
+    one = on_cluster(description, args.runs, args.stop_time, 1)
+    two = on_cluster(description, args.runs, args.stop_time, 2)
+    per_minute = {name: 60 * args.runs / wall for name, wall in
+                  (("bare loop", bare), ("campaign serial", serial), ("dask 1 worker", one), ("dask 2 workers", two))}
+    print(f"{args.runs} runs of {args.system}, {args.stop_time:g} s each")
+    for name, rate in per_minute.items():
+        print(f"  {name:16s} {rate:7.1f} runs/min")
+    print(f"  2 workers / 1 worker            = {one / two:.2f}x  (target >= 1.8)")
+    print(f"  overhead per run, serial campaign vs bare loop = {(serial - bare) / args.runs * 1e3:.1f} ms")
+    print(f"  overhead per run, 1 Dask worker vs bare loop  = {(one - bare) / args.runs * 1e3:.1f} ms")
+
+
+if __name__ == "__main__":
+    main()
