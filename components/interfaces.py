@@ -310,14 +310,14 @@ def _wang_robot():
 
 
 WANG_ROBOT = _wang_robot()
-# Wang's marked object for this robot: a 1.8 m x 0.3 m, 20 kg slab; grip points on the edge facing the
-# robot, 0.75 m either side of the centroid; approach along the object's +y (n_O); the last links point
+# Wang's marked object for this robot: a 1.2 m x 0.24 m, 10 kg slab; grip points on the edge facing the
+# robot, 0.55 m either side of the centroid; approach along the object's +y (n_O); the last links point
 # along n_O when gripping (grip attitude pi/2 in the object frame), so a straight approach along n_O
-# reaches both grip points with the elbows out (q = (pi/2 +- asin(0.3), -+ asin(0.3))).
-WANG_OBJECT = {"object.mass": 20.0, "object.inertia": 20.0 * (1.8 ** 2 + 0.3 ** 2) / 12,
-               "object.outline": "-0.9,-0.15;0.9,-0.15;0.9,0.15;-0.9,0.15",
-               "object.grip1.x": -0.75, "object.grip1.y": -0.15, "object.grip1.theta": pi / 2,
-               "object.grip2.x": 0.75, "object.grip2.y": -0.15, "object.grip2.theta": pi / 2,
+# reaches both grip points, elbows slightly in (q = (pi/2 + asin(0.1), -asin(0.1)) for arm 1, mirrored).
+WANG_OBJECT = {"object.mass": 10.0, "object.inertia": 10.0 * (1.2 ** 2 + 0.24 ** 2) / 12,
+               "object.outline": "-0.6,-0.12;0.6,-0.12;0.6,0.12;-0.6,0.12",
+               "object.grip1.x": -0.55, "object.grip1.y": -0.12, "object.grip1.theta": pi / 2,
+               "object.grip2.x": 0.55, "object.grip2.y": -0.12, "object.grip2.theta": pi / 2,
                "object.approach": pi / 2}
 
 
@@ -425,7 +425,9 @@ def supervisor_outputs():
              _out("approach.dp1", "m", "||Delta p^1||: end-effector 1 to grip point 1, from measurements"),
              _out("approach.dp2", "m", "||Delta p^2||: end-effector 2 to grip point 2, from measurements"),
              _out("approach.dn", None, "||Delta n|| = ||n_R - n_O|| (unit vectors; 2 sin(angle / 2))"),
-             _out("clearance", "m", "exact distance between the robot's domain and the object (0 when touching)")]
+             _out("clearance", "m", "exact distance between the robot's domain and the object (0 when touching)"),
+             _out("task.dx", "m", "object x minus dest.x (vision)"), _out("task.dy", "m", "object y minus dest.y"),
+             _out("task.dtheta", "rad", "object attitude minus dest.theta, wrapped to [-pi, pi)")]
     command = as_outputs(maneuver_command())
     return tuple(ports) + command
 

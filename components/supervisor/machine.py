@@ -50,7 +50,8 @@ class PhaseSupervisorModel:
         self.phase, self.queue, self.grasp, self.case = NOT_STARTED, [], False, 0
         self.sp = None
         self.messages = []
-        self.diagnostics = {"approach.dp1": 0.0, "approach.dp2": 0.0, "approach.dn": 0.0, "clearance": 0.0}
+        self.diagnostics = {name: 0.0 for name in ("approach.dp1", "approach.dp2", "approach.dn", "clearance",
+                                                   "task.dx", "task.dy", "task.dtheta")}
         self.step_index = 0
 
     @classmethod
@@ -188,7 +189,9 @@ class PhaseSupervisorModel:
         self.diagnostics = {"approach.dp1": float(dp[0]), "approach.dp2": float(dp[1]),
                             "approach.dn": float(heading_deviation(state.theta, self.beta, obj_pose[2],
                                                                    self.obj.approach)),
-                            "clearance": robot_clearance(self.geometry, state, object_polygon(self.obj, obj_pose))}
+                            "clearance": robot_clearance(self.geometry, state, object_polygon(self.obj, obj_pose)),
+                            "task.dx": obj_pose[0] - self.p["dest.x"], "task.dy": obj_pose[1] - self.p["dest.y"],
+                            "task.dtheta": float(wrap(obj_pose[2] - self.p["dest.theta"]))}
 
     # ------------------------------------------------------------------ block protocol
     def step(self, signals, t, dt):
