@@ -280,3 +280,20 @@ def test_momentum_terms_against_pinocchio_centroidal_algorithms(controller, name
     assert np.abs(t.P - P).max() < 1e-12
     assert np.abs(t.P_dot_v - [f[0], f[1], tau + c[0] * f[1] - c[1] * f[0]]).max() < 1e-12
     assert np.abs(t.P @ v).max() < 1e-12     # and the state's momentum is zero
+
+
+def test_redundant_arms_are_exact_too():
+    """n_links = 4 (J_e is 6 x 8, its pseudo-inverse in eq. 16): the constrained dynamics are unique and the
+    law's (q-ddot, F) satisfies all of them, so the plant still follows the command exactly."""
+    lengths = {"n_links": 4, "arm1.link3.length": 0.6, "arm2.link3.length": 0.6}
+    block = CoordinatedControl.from_parameters(controller_parameters(**lengths))
+    signals = default_signals() | {p.name: p.start for p in plant_inputs()} | lengths
+    signals.update({"arm1.q4_0": 0.3, "arm2.q4_0": -0.3})     # IK start of the redundant branch
+    plant = DualArmPlantModel.from_parameters(signals)
+    plant.x[plant.nv:] = block.closed_chain_velocity(plant.x[:plant.nv], np.array([0.1, -0.2, 0.3]))
+    cmd = block.outputs(controller_signals(plant.outputs(signals)))
+    out = apply(plant, signals, cmd)
+    assert np.abs([out["object.ax"] - cmd["command.ax"], out["object.ay"] - cmd["command.ay"],
+                   out["object.alpha"] - cmd["command.alpha"]]).max() < EXACT
+    F_cmd = [cmd[f"internal_cmd{a}.{c}"] for a in (1, 2) for c in ("fx", "fy", "mz")]
+    assert np.abs(block.law(controller_signals(out)).P_N @ wrench(out) - F_cmd).max() < EXACT
