@@ -2,26 +2,21 @@
 
     def test_something(built_fmu, open_fmu):
         path = built_fmu("DualArmPlant")           # built once per test run by `python build.py`
-    # build_fmus(folder) builds every FMU into another folder (e.g. to compare two builds)
         plant = open_fmu(path, parameters={...})   # a system.harness.FmuHarness, closed after the test
+
+    build_fmus(folder) builds every FMU into another folder (e.g. to compare two builds).
 
 `built_fmu(name)` runs ``python build.py --dest <session tmp dir> NAME`` the
 first time a name is asked for, and returns the path of ``NAME.fmu``.
 
-`open_fmu` exists because of a reference-counting bug in the pythonfmu 0.7.0
-export library: its `findClass` (run by every fmi2Instantiate) calls
-``Py_DECREF`` on the borrowed ``PyModule_GetDict`` of the FMU's entry module.
-The first instance of an FMU in a process works; the decrement frees the entry
-module's namespace, and the second fmi2Instantiate of the same FMU fails with
-``[ctor] findClass AttributeError("module has no attribute 'DualArmPlant'")``
-(and the process may segfault at exit). A test process opens many instances,
-so `open_fmu` imports the entry module once and adds one reference to its
-namespace before every instantiation, which that call then consumes. The
-reference must be a raw ``Py_IncRef`` that is never given back: a Python-level
-reference (an entry in a list) would be released at the end of the session
-and free the namespace under the module, which crashes the garbage collector.
+`open_fmu(path, **kwargs)` opens a `system.harness.FmuHarness` and closes it
+after the test. The harness instantiates through `system.runtime.Session`,
+which works around pythonfmu 0.7.0's second-instantiation bug and keeps
+instances that returned fmi2Fatal unfreed (FMI 2 allows no call after it;
+pythonfmu 0.7.0 double-releases its Python objects on fmi2FreeInstance).
+`open_fmu` adds one check: that components/ did not change since the FMU was
+built, which otherwise surfaces as an opaque pythonfmu `findClass` error.
 """
-import ctypes
 import re
 import subprocess
 import sys
@@ -71,29 +66,6 @@ def built_fmu(fmu_dir):
     return get
 
 
-class _EntryModuleKeeper:
-    """Adds one reference to an FMU entry module's namespace per instantiation (see module docstring)."""
-
-    def __init__(self, folder):
-        self.folder = Path(folder)
-
-    def before_instantiate(self, fmu_path):
-        with zipfile.ZipFile(fmu_path) as archive:
-            module_name = archive.read("resources/slavemodule.txt").decode().strip()
-            entry = archive.read(f"resources/{module_name}.py").decode()
-        _require_same_sources(fmu_path, entry)
-        if module_name not in sys.modules:
-            resources = self.folder / module_name
-            with zipfile.ZipFile(fmu_path) as archive:
-                archive.extractall(resources)
-            sys.path.insert(0, str(resources / "resources"))
-            try:
-                __import__(module_name)
-            finally:
-                sys.path.remove(str(resources / "resources"))
-        ctypes.pythonapi.Py_IncRef(ctypes.py_object(sys.modules[module_name].__dict__))
-
-
 def _require_same_sources(fmu_path, entry_script):
     """Fail clearly when components/ changed since the FMU was built.
 
@@ -108,22 +80,26 @@ def _require_same_sources(fmu_path, entry_script):
                     f"has {now[:12]}: the tree changed during the test run; rerun")
 
 
-@pytest.fixture(scope="session")
-def _entry_modules(tmp_path_factory):
-    return _EntryModuleKeeper(tmp_path_factory.mktemp("entry_modules"))
+def _check_sources(fmu_path):
+    with zipfile.ZipFile(fmu_path) as archive:
+        names = archive.namelist()
+        if "resources/slavemodule.txt" not in names:
+            return
+        module_name = archive.read("resources/slavemodule.txt").decode().strip()
+        _require_same_sources(fmu_path, archive.read(f"resources/{module_name}.py").decode())
 
 
 @pytest.fixture
-def open_fmu(_entry_modules):
+def open_fmu():
     """open_fmu(path, **FmuHarness kwargs) -> FmuHarness; every instance is closed after the test.
 
     If instantiation or initialization fails, `FmuCallError` propagates; the
-    instance is closed after the test, or abandoned if it returned fmi2Fatal.
+    instance is still closed after the test (the harness keeps a fatal one unfreed).
     """
     opened = []
 
     def open_one(path, **kwargs):
-        _entry_modules.before_instantiate(path)
+        _check_sources(path)
         initialize = kwargs.pop("initialize", True)
         harness = FmuHarness(path, initialize=False, **kwargs)
         opened.append(harness)
@@ -132,23 +108,4 @@ def open_fmu(_entry_modules):
         return harness
     yield open_one
     for harness in opened:
-        if any(status == "fatal" for status, _ in harness.log):
-            _abandon(harness)
         harness.close()
-
-
-_ABANDONED = []   # instances after fmi2Fatal: kept alive, never terminated nor freed (see `_abandon`)
-
-
-def _abandon(harness):
-    """Drop an instance that returned fmi2Fatal without any further FMI call.
-
-    FMI 2.0 allows no call after fmi2Fatal, and pythonfmu 0.7.0 enforces it the
-    hard way: on a Python exception its `handle_py_exception` releases the
-    instance's Python objects (`cleanPyObject`) without clearing the pointers,
-    so fmi2Terminate calls into a freed object and fmi2FreeInstance releases
-    the slave class a second time; either crashes the process at a later FMI
-    call of any instance. The instance is leaked instead (a few kB).
-    """
-    _ABANDONED.append(harness.fmu)
-    harness.fmu = None
