@@ -12,6 +12,8 @@ from system.errors import WiringError
 SETTABLE_CAUSALITIES = ("parameter", "input")
 TRANSFERABLE = ("Real", "Integer", "Boolean")
 
+FEEDTHROUGH_MODES = ("propagated", "sampled")
+
 
 def load_models(description, session):
     """Model descriptions by instance name, and the problems met reading them."""
@@ -140,6 +142,8 @@ def check_settings(description, variables):
         problems += [f"order: unknown instance {n!r}" for n in order if n not in names]
         problems += [f"order: instance {n!r} is missing" for n in names if n not in order]
         problems += [f"order: instance {n!r} appears {k} times" for n, k in Counter(order).items() if k > 1]
+    if description.feedthrough not in FEEDTHROUGH_MODES:
+        problems.append(f"feedthrough: {description.feedthrough!r} is not one of {', '.join(FEEDTHROUGH_MODES)}")
     known = set(description.connections)
     problems += [f"break_loops: '{c}' is not a connection of the system" for c in description.loopBreaks
                  if c not in known]

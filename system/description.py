@@ -84,6 +84,11 @@ class SystemDescription:
         Explicit Gauss-Seidel order (instance names); None derives it from the connections.
     loopBreaks : list of Connection
         Connections whose end is evaluated with the previous communication point's value.
+    feedthrough : str
+        "propagated" (default): at each communication point values follow the declared direct
+        feedthrough, so a feedthrough block adds no delay. "sampled": outputs are read right after the
+        doSteps and inputs set before the next ones, as libcosim (and textbook Jacobi) does; a
+        feedthrough output then reaches its consumer one step late. Initialization propagates either way.
     recorded : list of str
         Patterns `instance.variable` with fnmatch wildcards (`plant.*`); empty records every output.
     baseDirectory : Path
@@ -98,6 +103,7 @@ class SystemDescription:
     algorithm: str = "jacobi"
     executionOrder: list = None
     loopBreaks: list = field(default_factory=list)
+    feedthrough: str = "propagated"
     recorded: list = field(default_factory=list)
     baseDirectory: Path = field(default_factory=Path.cwd)
     scenario: str = None

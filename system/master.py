@@ -83,6 +83,8 @@ class Master:
     def _edges(self, initial):
         """Instance edges a -> b for unbroken connections into b's feedthrough inputs."""
         edges, broken = {}, set(self.description.loopBreaks)
+        if not initial and self.description.feedthrough == "sampled":
+            return edges
         for c in self.description.connections:
             if c not in broken and c.endConnector in graph.feedthrough_inputs(self.models[c.endElement], initial):
                 edges.setdefault(c.startElement, set()).add(c.endElement)

@@ -124,6 +124,7 @@ def _read_our_annotation(system, description):
         master = annotation.find("dasys:Master", NS)
         if master is not None:
             description.algorithm = master.get("algorithm", description.algorithm)
+            description.feedthrough = master.get("feedthrough", description.feedthrough)
             if master.get("order"):
                 description.executionOrder = master.get("order").split()
         description.loopBreaks = [Connection.parse(e.get("connection"))

@@ -95,7 +95,7 @@ def _annotation(parent, kind):
 
 def _write_our_annotation(system, description):
     annotation = _annotation(system, OUR_ANNOTATION)
-    master = {"algorithm": description.algorithm}
+    master = {"algorithm": description.algorithm, "feedthrough": description.feedthrough}
     if description.executionOrder:
         master["order"] = " ".join(description.executionOrder)
     ET.SubElement(annotation, q("dasys:Master"), master)

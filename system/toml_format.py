@@ -13,6 +13,7 @@ Format (top-level keys must come before the first table, as TOML requires)::
     step = 0.01                        # base communication step h
     algorithm = "jacobi"               # or "gauss-seidel"
     order = ["integrator", "gain"]     # optional explicit Gauss-Seidel order
+    feedthrough = "propagated"         # or "sampled": exchange after the steps, like libcosim
 
     [instances.integrator]
     fmu = "Integrator.fmu"             # relative to this file, else to fmus/
@@ -33,7 +34,7 @@ from system.errors import DescriptionError
 
 TOP_KEYS = {"name", "description", "connections", "break_loops", "record", "scenario",
             "experiment", "instances"}
-EXPERIMENT_KEYS = {"start_time", "stop_time", "step", "algorithm", "order"}
+EXPERIMENT_KEYS = {"start_time", "stop_time", "step", "algorithm", "order", "feedthrough"}
 INSTANCE_KEYS = {"fmu", "step_multiple", "parameters"}
 
 
@@ -57,6 +58,7 @@ def read_toml(path):
         algorithm=experiment.get("algorithm", "jacobi"),
         executionOrder=experiment.get("order"),
         loopBreaks=[Connection.parse(text) for text in data.get("break_loops", [])],
+        feedthrough=experiment.get("feedthrough", "propagated"),
         recorded=list(data.get("record", [])),
         baseDirectory=path.resolve().parent,
         scenario=data.get("scenario", path.stem))

@@ -164,7 +164,8 @@ def build_wiring(description, models, instances):
         into = [c for c in description.connections if c.endElement == name]
         for initial, ft_attr, other_attr in ((False, "sets_ft", "sets_other"), (True, "init_ft", "init_other")):
             ft = graph.feedthrough_inputs(md, initial)
-            ft_conns = [c for c in into if c.endConnector in ft and c not in broken]
+            sampled = not initial and description.feedthrough == "sampled"
+            ft_conns = [c for c in into if c.endConnector in ft and c not in broken and not sampled]
             other = [c for c in into if c not in ft_conns]
             setattr(inst, ft_attr, _set_batches(inst, md, ft_conns, slots, stores))
             setattr(inst, other_attr, _set_batches(inst, md, other, slots, stores))
