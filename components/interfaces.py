@@ -444,7 +444,7 @@ def supervisor_settings():
             ("tol.angle", "rad", "... and every angle error below this", 1e-3),
             ("tol.speed", "m/s", "... and every base speed component below this", 1e-3),
             ("tol.rate", "rad/s", "... and every angular rate below this", 1e-3),
-            ("tol.still", None, "rate bound (m/s and rad/s) before the release: the object must not drift", 1e-4),
+            ("tol.still", None, "rate bound (m/s and rad/s) before the release: the object must not drift", 1e-5),
             ("start_time", "s", "time at which the supervisor starts (phase 0 before)", 0.0)]
     return tuple(Port(n, u, d, v) for n, u, d, v in rows)
 

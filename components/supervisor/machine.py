@@ -5,10 +5,10 @@ pose from vision, the grasp state. The plan is a queue of elementary maneuvers, 
 moving at most two variables (sec. 5), each finished when the measured state has settled
 on its set-points:
 
-P1 alignment: [case 4: joint set-points, base held] -> retreat along eta until eq. (5)
-   (translation) -> heading to n_O (rotation about the centroid) -> translation(s)
-   parallel to the grip line / along n_O to the standoff (Figs. 5b-c) -> joint angles of
-   the grasp (Fig. 5d, base held).
+P1 alignment: [case 4: joint set-points, one joint each, base held] -> retreat along eta
+   until eq. (5) (translation) -> heading to n_O (rotation about the centroid) ->
+   translation(s) along n_O / parallel to the grip line to the standoff (Figs. 5b-c) ->
+   joint angles of the grasp, arm 1 then arm 2 (Fig. 5d, base held).
 P2 acquisition: straight translation along n_O to the grasp pose, joints locked, `grasp`
    true: the plant engages once both hands are within its capture tolerances.
 P3 task: heading, then translation, carrying the object (joints locked) until it sits at
@@ -71,7 +71,8 @@ class PhaseSupervisorModel:
         state = RobotState.from_signals(s, self.n)
         rates = [s["base.vx"], s["base.vy"], s["base.omega"]]
         rates += [s[f"arm{a}.qd{k}"] for a in ARMS for k in range(1, self.n + 1)]
-        return state, np.array(rates, dtype=float), (s["object.x"], s["object.y"], s["object.theta"]), bool(s["grasped"])
+        obj_pose = (s["object.x"], s["object.y"], s["object.theta"])
+        return state, np.array(rates, dtype=float), obj_pose, bool(s["grasped"])
 
     def _vector(self, state):
         return np.array([state.x, state.y, state.theta] + [v for arm in state.q for v in arm])
@@ -113,7 +114,10 @@ class PhaseSupervisorModel:
         queue.append(_maneuver(ALIGNMENT, HEADING, {"theta": grasp.base[2]}, "heading to n_O, joints locked"))
         for x, y in alignment_path(self.geometry, (here.x, here.y), grasp, object_geom, self.settings):
             queue.append(_maneuver(ALIGNMENT, TRANSLATION, {"x": x, "y": y}, "translation to the approach line"))
-        queue.append(_maneuver(ALIGNMENT, JOINTS, {"q": grasp.q}, "joint angles of the grasp, base held"))
+        # Fig. 5d one arm at a time (two joint angles per maneuver); Gamma is clear here, so any angles are safe.
+        queue.append(_maneuver(ALIGNMENT, JOINTS, {"q": (grasp.q[0], here.q[1])},
+                               "arm 1 to its grasp angles, base held"))
+        queue.append(_maneuver(ALIGNMENT, JOINTS, {"q": grasp.q}, "arm 2 to its grasp angles, base held"))
         queue.append(_maneuver(ACQUISITION, TRANSLATION, {"x": grasp.base[0], "y": grasp.base[1]},
                                "straight approach along n_O, joints locked", until="grasped", grasp=True))
         return queue

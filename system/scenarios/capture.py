@@ -23,10 +23,10 @@ DEST_OFFSET = (1.5, 1.0, 0.5)           # object destination minus its start (x,
 SPREAD = (2.15, -0.55, math.pi - 2.15, 0.55)   # arms open (arm1 q1, q2, arm2 q1, q2), rad
 CURL = (2.15, -1.6, math.pi - 2.15, 1.6)       # hands curled in
 # case: (base pose in I, joint angles, object pose in the base frame, stop time s)
-CASES = {1: ((0.0, -1.55, 0.3), (1.65, -0.1, 1.45, 0.1), (0.0, 1.75, -0.3), 85.0),
-         2: ((0.0, 0.0, 0.4), SPREAD, (0.0, 1.25, math.pi / 2), 100.0),
-         3: ((0.0, 0.0, -0.4), SPREAD, (0.0, 0.78, 0.15), 75.0),
-         4: ((0.0, 0.0, 0.3), CURL, (0.0, 0.75, 0.0), 95.0)}
+CASES = {1: ((0.0, -1.55, 0.3), (1.65, -0.1, 1.45, 0.1), (0.0, 1.75, -0.3), 90.0),
+         2: ((0.0, 0.0, 0.4), SPREAD, (0.0, 1.25, math.pi / 2), 110.0),
+         3: ((0.0, 0.0, -0.4), SPREAD, (0.0, 0.78, 0.15), 95.0),
+         4: ((0.0, 0.0, 0.3), CURL, (0.0, 0.75, 0.0), 105.0)}
 
 
 def _place(base, rel):
@@ -143,7 +143,8 @@ def _object_outline(data, i):
     x, y, th = (float(data[f"plant.object.{k}"][i]) for k in ("x", "y", "theta"))
     w, h = OBJECT_BOX
     R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
-    return np.array([(-w / 2, -h / 2), (w / 2, -h / 2), (w / 2, h / 2), (-w / 2, h / 2), (-w / 2, -h / 2)]) @ R.T + (x, y)
+    corners = np.array([(-w / 2, -h / 2), (w / 2, -h / 2), (w / 2, h / 2), (-w / 2, h / 2), (-w / 2, -h / 2)])
+    return corners @ R.T + (x, y)
 
 
 def animate(data, path, frames=80):

@@ -133,7 +133,7 @@ MOVES = {HEADING: {2}, TRANSLATION: {0, 1}, JOINTS: {3, 4, 5, 6}, REST: set()}
 
 def test_ideal_run_goes_through_the_phases_moving_two_variables_at_most(geometry, obj):
     dest = (2.0, 3.5, 0.6)
-    machine = PhaseSupervisorModel.from_parameters(params(**{"dest.x": dest[0], "dest.y": dest[1], "dest.theta": dest[2]}))
+    machine = PhaseSupervisorModel.from_parameters(params(**dict(zip(("dest.x", "dest.y", "dest.theta"), dest))))
     start = RobotState(0.0, 0.0, 0.3, ((1.65, -0.1), (1.45, 0.1)))
     obj_pose = (-0.5, 1.75, 0.0)
     log, final = ideal_run(machine, start, obj_pose, geometry, obj)
@@ -143,7 +143,7 @@ def test_ideal_run_goes_through_the_phases_moving_two_variables_at_most(geometry
             [f"setpoint.arm{a}.q{k}" for a in (1, 2) for k in (1, 2)]
     for before, after in zip(log[:-1], log[1:]):
         changed = {i for i, n in enumerate(names) if abs(after[n] - before[n]) > 1e-12}
-        assert changed <= MOVES[after["maneuver"]] and len(changed & {0, 1, 2}) <= 2
+        assert changed <= MOVES[after["maneuver"]] and len(changed) <= 2
     assert np.allclose(final, dest, atol=1e-9)
     assert log[0]["retreat.case"] == 1
 

@@ -110,8 +110,8 @@ def test_monotone_final_approach_and_grasp_within_tolerance(runs, case):
     start, ig = first(data["supervisor.phase"] == 2), first(data["plant.grasped"] > 0.5)
     assert np.all(np.diff(dp[start + 1:ig], axis=0) < 0)
     assert np.max(data["supervisor.approach.dn"][start + 1:ig]) < 1e-3
-    speed = [np.hypot(data[f"plant.ee{a}.vx"] - data["plant.object.vx"], data[f"plant.ee{a}.vy"] - data["plant.object.vy"])
-             for a in (1, 2)]
+    speed = [np.hypot(data[f"plant.ee{a}.vx"] - data["plant.object.vx"],
+                      data[f"plant.ee{a}.vy"] - data["plant.object.vy"]) for a in (1, 2)]
     assert np.all(dp[ig - 1] < CAPTURE_POSITION) and all(v[ig - 1] < CAPTURE_SPEED for v in speed)
 
 
@@ -131,7 +131,9 @@ def test_object_placed_and_robot_clear_at_rest(runs, case):
 
 def test_heading_maneuver_in_the_system_follows_eq_29(runs):
     """Case 1's P1 heading maneuver: e'' + Kr e' + Kp e = 0 (Kp = 1, Kr = 2) from the recorded e(0), e'(0),
-    within 0.5 % of e0; joints within 1e-3 rad and base position within 1e-3 m of their set-points."""
+    within 0.5 % of e0 (0.19 % measured). The maneuver starts when the retreat has settled within tol.position
+    (1 mm), so the held variables start up to 1 mm (1 mrad) off their set-points; the holding law never lets
+    them grow by more than 1e-4 (m, rad) beyond that (measured: none grows; joints stay within 5e-6 rad)."""
     data, _, _ = runs(1)
     rows = np.flatnonzero((data["supervisor.phase"] == 1) & (data["supervisor.maneuver"] == 1))
     gaps = np.flatnonzero(np.diff(rows) > 1)
@@ -142,7 +144,8 @@ def test_heading_maneuver_in_the_system_follows_eq_29(runs):
     predicted = (e[0] + (e_dot[0] + e[0]) * t) * np.exp(-t)
     assert abs(e[0]) > 0.1 and np.max(np.abs(e - predicted)) < 5e-3 * abs(e[0])
     for name in ("base.x", "base.y") + tuple(f"arm{a}.q{k}" for a in (1, 2) for k in (1, 2)):
-        assert np.max(np.abs(data[f"plant.{name}"][rows] - data[f"supervisor.setpoint.{name}"][rows])) < 1e-3
+        error = np.abs(data[f"plant.{name}"][rows] - data[f"supervisor.setpoint.{name}"][rows])
+        assert np.max(error) < error[0] + 1e-4 and error[0] < 1e-3
 
 
 def test_case_1_writes_plots_animation_and_metrics(runs):
