@@ -111,10 +111,15 @@ class DualArmPlantModel:
             self.x[self.nv:] = v + mass_weighted_correction(self.model, self.data, q, jacobian, jacobian @ v)
 
     # ------------------------------------------------------------------ dynamics
-    def generalized_forces(self, signals):
-        """Joint torques, and the base force (body frame) and torque, as generalized forces."""
+    def generalized_forces(self, signals, theta=None):
+        """Joint torques, and the base force (body frame) and torque, as generalized forces.
+
+        The base force is given in the base's body frame, so it turns with the base: its components in I
+        depend on the attitude `theta` (default: the current one) and are recomputed at every evaluation.
+        """
         f = np.zeros(self.nv)
-        c, s = np.cos(self.x[2]), np.sin(self.x[2])
+        theta = self.x[2] if theta is None else theta
+        c, s = np.cos(theta), np.sin(theta)
         fx, fy = signals["base.fx"], signals["base.fy"]
         f[0], f[1], f[2] = c * fx - s * fy, s * fx + c * fy, signals["base.tau"]
         for arm, names in zip(self.layout.arms, self._torque_names):
@@ -127,10 +132,16 @@ class DualArmPlantModel:
             return self.closure.acceleration(self.data, q, v, tau)
         return pin.aba(self.model, self.data, q, v, tau)
 
-    def _integrate(self, tau, t, dt):
+    def _integrate(self, signals, t, dt):
         nv = self.nv
+        tau = self.generalized_forces(signals)
+        fx, fy = signals["base.fx"], signals["base.fy"]
+        rotating = fx != 0.0 or fy != 0.0
 
         def rhs(_t, x):
+            if rotating:   # the body-frame base force turns with the base within the step
+                c, s = np.cos(x[2]), np.sin(x[2])
+                tau[0], tau[1] = c * fx - s * fy, s * fx + c * fy
             return np.concatenate((x[nv:], self.acceleration(x[:nv], x[nv:], tau)))
 
         cfg = self.params.integrator
@@ -150,12 +161,11 @@ class DualArmPlantModel:
     def step(self, signals, t, dt):
         require_finite(signals, ACTUATION)
         self._update_grasp(bool(signals["grasp"]))
-        tau = self.generalized_forces(signals)
-        x = self._integrate(tau, t, dt)
+        x = self._integrate(signals, t, dt)
         if self.closure is not None:
             x = np.concatenate(self.closure.project(self.data, x[:self.nv], x[self.nv:]))
         self.x = x
-        return plant_outputs(self, tau)
+        return plant_outputs(self, self.generalized_forces(signals))
 
     def outputs(self, signals):
         return plant_outputs(self, self.generalized_forces(signals))

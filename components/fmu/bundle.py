@@ -25,10 +25,19 @@ def source_digest(package_dir):
     return digest.hexdigest()
 
 
+_LOADED = {}   # digest of the imported `components`, computed once: it is the code this process runs
+
+
 def require_bundle(expected, fmu_name):
-    """Raise ImportError unless the imported `components` has the sources `fmu_name` was built from."""
+    """Raise ImportError unless the imported `components` has the sources `fmu_name` was built from.
+
+    pythonfmu runs the entry script at every instantiation; the imported package's digest is computed
+    at the first one only, since that is the code the process keeps running even if the files change.
+    """
     loaded_dir = Path(components.__file__).parent
-    found = source_digest(loaded_dir)
+    if loaded_dir not in _LOADED:
+        _LOADED[loaded_dir] = source_digest(loaded_dir)
+    found = _LOADED[loaded_dir]
     if found != expected:
         raise ImportError(
             f"FMU {fmu_name} was built from components {expected[:12]}, but this process already imported "

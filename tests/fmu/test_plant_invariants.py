@@ -115,7 +115,9 @@ def energy_work_mismatch(open_plant, base_force, n_rows=4000, hold=2):
     energy_change = rows["energy.kinetic"] - rows["energy.kinetic"][0]
     scale = np.max(np.abs(work))
     assert scale > 1.0   # the inputs do real work (J)
-    return np.max(np.abs(energy_change - work)) / scale
+    # Compared at the end of each hold: `input_work` books a hold's base-force work (Simpson over its
+    # three outputs) at its last row, so the row in the middle of a hold lacks half of it.
+    return np.max(np.abs(energy_change - work)[::hold]) / scale
 
 
 def test_change_of_kinetic_energy_equals_work_of_torques(open_plant):
@@ -131,10 +133,6 @@ def test_change_of_kinetic_energy_equals_work_of_torques(open_plant):
           energy_work_mismatch(open_plant, base_force=False), 1e-6)
 
 
-@pytest.mark.xfail(strict=True, reason="plant bug: base.fx/fy are rotated to I once per communication step with the "
-                   "base attitude at its start (DualArmPlantModel.generalized_forces, called before _integrate) and "
-                   "then held in I, instead of staying fixed in the base's body frame while the base turns; the "
-                   "work mismatch is ~1e-3 (first order in omega * dt)")
 def test_change_of_kinetic_energy_equals_work_of_body_frame_base_force(open_plant):
     """As above, plus a base force constant in the base's body frame (INTERFACES.md: Wang's f_c, body frame).
 

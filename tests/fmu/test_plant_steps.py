@@ -22,12 +22,8 @@ def state_at_5s(open_plant, parameters, inputs, h, base_force=False):
 
 CASES = {"free": (dict(FREE, **MOVING_START), False), "grasped": ({}, False),
          "free, base force": (dict(FREE, **MOVING_START), True)}
-BASE_FORCE_BUG = pytest.mark.xfail(strict=True, reason="plant bug: the body-frame base force is held in I over each "
-                                   "communication step (DualArmPlantModel.generalized_forces uses the attitude at the "
-                                   "step's start), so the result depends on the step beyond the integrator's tolerance")
 
-
-@pytest.mark.parametrize("case", [pytest.param(c, marks=BASE_FORCE_BUG) if CASES[c][1] else c for c in CASES])
+@pytest.mark.parametrize("case", list(CASES))
 def test_halving_the_step_changes_the_state_within_the_integrator_tolerance(open_plant, case):
     """Halving the step (10 -> 5 ms) with the same held inputs: the exact solution is the same, so the
     difference at t = 5 s is the integrators' error only.

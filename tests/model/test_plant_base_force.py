@@ -23,8 +23,6 @@ def base_after(n_steps, total=0.2):
     return plant.x[:2].copy(), plant.x[plant.nv:plant.nv + 2].copy()
 
 
-@pytest.mark.xfail(strict=True, reason="plant bug: DualArmPlantModel.step rotates base.fx/fy to I with the attitude "
-                   "at the start of the step (generalized_forces) and holds that inertial force over the step")
 def test_body_frame_base_force_does_not_depend_on_the_step():
     (p1, v1), (p100, v100) = base_after(1), base_after(100)
     # one 0.2 s step vs 100 steps of 2 ms: the same held body-frame force, the same exact solution
