@@ -8,7 +8,10 @@ A block (model code) has this protocol, and knows nothing of FMI:
   current inputs (initialization mode; and, for a block with direct
   feedthrough, whenever an input changed).
 - ``block.step(signals, t, dt) -> dict``: advance from ``t`` to ``t + dt`` with
-  the inputs held; return the outputs at ``t + dt``.
+  the inputs held; return the outputs at ``t + dt``. For a block with direct
+  feedthrough they must be valid for the unchanged inputs: the adapter marks
+  the outputs fresh after a step, and only a later input change makes it ask
+  ``outputs`` again.
 - ``block.get_state() -> dict`` and ``block.set_state(dict)``: the whole internal
   state as JSON-serialisable data (FMU get/set/serialize state).
 
