@@ -106,6 +106,16 @@ def test_heading_alignment_follows_eq_29(ctrl):
     assert max(np.max(np.abs(column(rows, k) - v)) for k, v in Q0.items()) < 1e-4
 
 
+def test_heading_deviation_is_first_order_in_the_step(ctrl):
+    """The zero-order-hold deviation from (29)'s error dynamics halves with the step (10 ms -> 5 ms, 3 s)."""
+    deviation = []
+    for h in (0.01, 0.005):
+        rows = closed_loop(make_plant(), ctrl, command(HEADING, theta=1.0), h, 3.0)
+        t = rows[:, 0]
+        deviation.append(np.max(np.abs(1.0 - column(rows, "base.theta") - (1 + t) * np.exp(-t))))
+    assert 1.8 < deviation[0] / deviation[1] < 2.2
+
+
 def test_translation_is_straight_and_monotone(ctrl):
     """Both base coordinates obey the same critically damped law: the path is the straight segment."""
     rows = closed_loop(make_plant(theta0=0.4), ctrl, command(TRANSLATION, x=1.3, y=0.6, theta=0.4), 0.01, 8.0)

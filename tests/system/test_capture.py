@@ -5,6 +5,7 @@ check recomputes its quantity from the recorded plant state with components.geom
 independently of the supervisor's own diagnostics.
 """
 import json
+import logging
 import shutil
 from pathlib import Path
 
@@ -157,10 +158,13 @@ def test_case_1_writes_plots_animation_and_metrics(runs):
     assert metrics["object_position_error_m"] < 0.01 and metrics["min_clearance_before_grasp_m"] > 0
 
 
-def test_unreachable_grips_abort_and_the_base_stays_at_rest(description):
-    """Grip points 3.6 m apart: phase -1 at the first step, maneuver 0 (rest), grasp open, the robot still."""
+def test_unreachable_grips_abort_and_the_base_stays_at_rest(description, caplog):
+    """Grip points 3.6 m apart: phase -1 at the first step, maneuver 0 (rest), grasp open, the robot still,
+    and the supervisor's warning (forwarded by the master to logging) says why."""
     bad = description.with_overrides({**capture.variants[1]["parameters"], "supervisor.object.grip1.x": -3.0})
-    data = run(bad, stop_time=1.0).data
+    with caplog.at_level(logging.WARNING, logger="system.fmu.supervisor"):
+        data = run(bad, stop_time=1.0).data
+    assert any("aborted" in r.getMessage() and "out of reach" in r.getMessage() for r in caplog.records)
     assert data["supervisor.phase"][-1] == -1 and data["supervisor.maneuver"][-1] == 0
     assert data["supervisor.grasp"][-1] == 0
     assert max(abs(data[f"plant.base.{c}"][-1]) for c in ("vx", "vy", "omega")) < 1e-9
