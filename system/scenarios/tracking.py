@@ -80,8 +80,19 @@ def metrics(data):
         "constraint_residual_max_m": float(np.max(data["plant.constraint.residual"])),
         "steady_error_after_7s": dict(zip(AXES, map(float, np.abs(e[t >= 7.0]).max(axis=0)))) if t[-1] >= 7.0 else None,
         "steady_internal_force_after_7s_N": float(F_I[t >= 7.0].max()) if t[-1] >= 7.0 else None,
+        **_at_five_seconds(t, e, F_I),
         "reference": f"e'' + {KV} e' + {KP} e = 0 and |F_I(0)| exp(-{KI} t) (the system's gains)",
     }
+
+
+def _at_five_seconds(t, e, F_I):
+    """Tracking error and internal force at t = 5 s (the robustness study's outcome), if the run got there."""
+    if t[-1] < 5.0 - 1e-9:
+        return {}
+    k = int(np.argmin(np.abs(t - 5.0)))
+    return {"error_at_5s": dict(zip(AXES, map(float, np.abs(e[k])))),
+            "position_error_at_5s_mm": float(1e3 * np.hypot(e[k, 0], e[k, 1])),
+            "internal_force_at_5s_N": float(F_I[k])}
 
 
 def summarize(results, out_dir):
