@@ -46,3 +46,16 @@ def test_non_finite_vision_is_a_discard_naming_the_input(supervisor_fmu, open_fm
         sup.step(0.01, dict(AT_REST, **{"object.theta": float("nan")}))
     assert err.value.status == "discard"
     assert any("InputError" in m and "object.theta" in m for _, m in err.value.log)
+
+
+def test_fmu_state_restores_the_plan(supervisor_fmu, open_fmu):
+    """Save after the plan is made, step on, restore (through serialization): the same outputs again."""
+    sup = open_fmu(supervisor_fmu)
+    sup.step(0.01, AT_REST)
+    saved = sup.serialize_state(sup.get_state())
+    moved = dict(AT_REST, **{"base.theta": -1e-4})
+    sup.step(0.01, moved)
+    expected = sup.outputs(["phase", "maneuver", "plan.step", "setpoint.base.theta", "approach.dn"])
+    sup.set_state(sup.deserialize_state(saved))
+    sup.step(0.01, moved)
+    assert sup.outputs(["phase", "maneuver", "plan.step", "setpoint.base.theta", "approach.dn"]) == expected

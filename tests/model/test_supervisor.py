@@ -108,7 +108,7 @@ def measurements(state, obj_pose, grasped):
     return s
 
 
-def ideal_run(machine, state, obj_pose, geometry, obj, steps=200):
+def ideal_run(machine, state, obj_pose, geometry, obj, steps=200, can_grasp=True):
     """Each step the robot lands on the set-points; the object follows the base rigidly while grasped."""
     grasped, log = False, []
     for k in range(steps):
@@ -122,7 +122,7 @@ def ideal_run(machine, state, obj_pose, geometry, obj, steps=200):
             obj_pose = carry_base_pose((0, 0, 0), obj_pose, (new.x, new.y, new.theta))
         state = new
         touching = np.max(np.linalg.norm(end_effectors(geometry, state) - grip_points(obj, obj_pose), axis=1)) < 1e-6
-        grasped = bool(out["grasp"]) and (grasped or touching)
+        grasped = bool(out["grasp"]) and (grasped or touching) and can_grasp
         if out["phase"] in (DONE, ABORTED):
             break
     return log, obj_pose
@@ -146,6 +146,15 @@ def test_ideal_run_goes_through_the_phases_moving_two_variables_at_most(geometry
         assert changed <= MOVES[after["maneuver"]] and len(changed) <= 2
     assert np.allclose(final, dest, atol=1e-9)
     assert log[0]["retreat.case"] == 1
+
+
+def test_a_grasp_that_does_not_engage_aborts(geometry, obj):
+    """Hands on the grips but the plant never closes (e.g. its capture tolerances refuse): abort, at rest."""
+    machine = PhaseSupervisorModel.from_parameters(params())
+    start = RobotState(0.0, 0.0, 0.3, ((1.65, -0.1), (1.45, 0.1)))
+    log, _ = ideal_run(machine, start, (-0.5, 1.75, 0.0), geometry, obj, can_grasp=False)
+    assert log[-1]["phase"] == ABORTED and log[-1]["maneuver"] == REST and not log[-1]["grasp"]
+    assert any(level == "warning" and "did not engage" in text for level, text in machine.take_messages())
 
 
 def test_unreachable_goal_aborts_and_says_why():
