@@ -140,6 +140,8 @@ def cmd_export(args):
 
 def cmd_campaign(args):
     from system.campaign import campaign
+    if not args.verbose:   # the Dask client logs every connection at INFO
+        logging.getLogger("distributed").setLevel(logging.WARNING)
     if args.runs < 1:
         raise DescriptionError(f"--runs must be >= 1, got {args.runs}")
     description = system.load_system(args.name)
