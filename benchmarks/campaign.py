@@ -14,7 +14,7 @@ import argparse
 import time
 
 import system
-from system.campaign import campaign, plan
+from system.campaign import campaign, plan, run_one
 
 VARY = ["controller.arm?.link[123].mass=scale(uniform(0.9, 1.1))", "plant.object.x0=uniform(1.45, 1.55)"]
 
@@ -31,7 +31,7 @@ def on_cluster(description, runs, stop_time, workers):
     from distributed import Client, LocalCluster
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                       silence_logs=40) as cluster, Client(cluster) as client:
-        campaign(description, workers, VARY, seed=99, client=client, stop_time=stop_time)  # warm-up: FMUs loaded
+        client.run(run_one, description, -1, {}, stop_time)   # warm-up on every worker: imports, FMUs loaded
         started = time.perf_counter()
         table = campaign(description, runs, VARY, seed=1, client=client, stop_time=stop_time)
         wall = time.perf_counter() - started
@@ -42,7 +42,7 @@ def on_cluster(description, runs, stop_time, workers):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--system", default="tracking")
-    parser.add_argument("--runs", type=int, default=8)
+    parser.add_argument("--runs", type=int, default=24)
     parser.add_argument("--stop-time", type=float, default=2.0)
     args = parser.parse_args()
     description = system.load_system(args.system)
