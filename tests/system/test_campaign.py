@@ -103,3 +103,19 @@ def test_a_run_whose_fmu_refuses_its_parameters_is_a_failed_row(built_fmu, tmp_p
     for r in rows:
         assert (r["status"] == "failed") == (r["plant.base.mass"] <= 0)
     assert all("base.mass" in r["error"] for r in failed)
+
+
+def test_ctrl_c_stops_the_campaign_and_keeps_the_finished_runs(write_system, monkeypatch, tmp_path):
+    import system.campaign as campaign_module
+    real = campaign_module.run_one
+
+    def interrupted_at_run_3(description, index, *args):
+        if index == 3:
+            raise KeyboardInterrupt
+        return real(description, index, *args)
+
+    monkeypatch.setattr(campaign_module, "run_one", interrupted_at_run_3)
+    table = campaign(system.load_system(write_system(LOOP)), 6, VARY, seed=3, serial=True, out_dir=tmp_path)
+    assert table.interrupted and [r["run"] for r in table.records()] == [0, 1, 2]
+    with open(tmp_path / "campaign.csv") as stream:
+        assert len(list(csv.DictReader(stream))) == 3   # what finished is on disk
