@@ -7,12 +7,8 @@ import pytest
 import system
 from system.ssp_export import export_ssp
 
-libcosim = pytest.importorskip("libcosimpy.CosimExecution", reason="libcosimpy is not installed")
-from libcosimpy.CosimEnums import CosimVariableType  # noqa: E402
-from libcosimpy.CosimLogging import CosimLogLevel, log_output_level  # noqa: E402
-from libcosimpy.CosimObserver import CosimObserver  # noqa: E402
-
-NS = 1_000_000_000
+pytest.importorskip("libcosimpy.CosimExecution", reason="libcosimpy is not installed")
+from system.libcosim import run_ssp  # noqa: E402
 LOOP = """
 connections = ["integrator.x -> delay.u", "delay.y -> integrator.u", "delay.y -> cint.u"]
 record = ["integrator.x", "delay.y", "cint.x"]
@@ -32,29 +28,8 @@ parameters = { x0 = 0.5, k = 3.0 }
 
 
 def libcosim_run(ssp, step, n_steps, columns):
-    """Run `ssp` in libcosim with a fixed step; {column: (times, values)} of every sample.
-
-    libcosimpy 0.0.6 drops the last sample of a query that includes step 0,
-    so step 0 comes from one query and steps 1..n from another.
-    """
-    log_output_level(CosimLogLevel.WARNING)
-    execution = libcosim.CosimExecution.from_ssp_file(str(ssp), step_size=round(step * NS))
-    observer = CosimObserver.create_time_series()
-    execution.add_observer(observer)
-    references = {}
-    for info in execution.slave_infos():
-        for v in execution.slave_variables(info.index):
-            references[f"{info.name.decode()}.{v.name.decode()}"] = (info.index, v.reference)
-    for column in columns:
-        observer.start_time_series(*references[column], CosimVariableType.REAL)
-    execution.simulate_until(round(n_steps * step * NS))
-    values = {}
-    for column in columns:
-        first = observer.time_series_real_samples(*references[column], 0, 2)
-        rest = observer.time_series_real_samples(*references[column], 1, n_steps + 5)
-        times = np.array(first[0][:1] + list(rest[0])) / NS
-        values[column] = (times, np.array(first[2][:1] + list(rest[2])))
-    return values
+    """Run `ssp` in libcosim with a fixed step; {column: (times, values)} of every sample (system.libcosim)."""
+    return run_ssp(ssp, step, n_steps, columns)
 
 
 @pytest.fixture
