@@ -370,8 +370,14 @@ def robot_state_inputs():
     return as_inputs(_named(plant_outputs(), lambda n: n.startswith(keep)))
 
 
+def held_object_inputs():
+    """The object's pose and twist and the grasp state: the controller's model of a held object (P3)."""
+    keep = tuple(f"object.{c}" for c in ("x", "y", "theta", "vx", "vy", "omega")) + ("grasped",)
+    return as_inputs(_named(plant_outputs(), lambda n: n in keep))
+
+
 def maneuver_controller_inputs():
-    return robot_state_inputs() + maneuver_command()
+    return robot_state_inputs() + held_object_inputs() + maneuver_command()
 
 
 def maneuver_controller_outputs():
@@ -401,7 +407,9 @@ def maneuver_gains():
 
 
 def maneuver_controller_parameters():
-    return robot_physical_parameters() + maneuver_gains()
+    """Robot and object physical parameters (the plant's names, Wang defaults) and the gains."""
+    held = _named(object_parameters(), lambda n: n.startswith(("object.mass", "object.inertia", "object.grip")))
+    return robot_physical_parameters() + held + maneuver_gains()
 
 
 PHASES = {0: "not started", 1: "alignment", 2: "acquisition", 3: "task", 4: "done", -1: "aborted"}

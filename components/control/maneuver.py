@@ -12,6 +12,14 @@ vector; the base force is computed in I and turned into Wang's body-frame f_c at
 coordinates (zero or a PD law for the held ones, the maneuver's PD law for the moving
 ones) and solves (23) for u.
 
+Held object (P3: "after grasping ... the joint angles are again locked. Then the OMV moves"): Wang
+gives no law for the robot carrying the object; the same computed torque is taken on the closed
+chain. The nominal model then includes the object (this controller's `object.*` parameters)
+welded to both hands where they hold it now, and u is the least-squares, least-norm input whose
+constrained accelerations (Pinocchio `constraintDynamics`, affine in u) are q''_d on the robot
+coordinates (`held_object_forces`). Without it (robot-only model) the joints, "locked" by the
+holding law, gave by 0.05 rad while the base carried the object.
+
 Re-derived (the OCR text of eqs. 25-28 is garbled): with the joint angles and the base
 position held, (25) reads q'' = (0, 0, 0, 0, theta_0'', 0, 0) and q' = (0, 0, 0, 0, theta_0',
 0, 0); row 5 of (23) is then h_55 theta_0'' + v_5 = tau_c (26), the other rows
@@ -24,13 +32,16 @@ sec. 4.1, drawn about the centroid, then contains the robot throughout the turn.
 import numpy as np
 import pinocchio as pin
 
+from components.dynamics.closure import Closure, hand_poses_in_grips
 from components.dynamics.model import build_model, pack_configuration
 from components.dynamics.parameters import PlantParameters, default_signals
 from components.errors import ConfigurationError, InputError, require_finite
-from components.interfaces import ARMS, MANEUVERS, MAX_LINKS, maneuver_command, maneuver_gains, robot_state_inputs
+from components.interfaces import (ARMS, MANEUVERS, MAX_LINKS, held_object_inputs, maneuver_command, maneuver_gains,
+                                   robot_state_inputs)
 
 REST, HEADING, TRANSLATION, JOINTS = 0, 1, 2, 3
 MEASUREMENTS = tuple(p.name for p in robot_state_inputs())
+OBJECT_STATE = tuple(p.name for p in held_object_inputs() if p.kind == "Real")
 SETPOINTS = tuple(p.name for p in maneuver_command() if p.kind == "Real")
 
 
@@ -80,6 +91,24 @@ def pd_acceleration(error, rate_error, K_p, K_r):
     return K_p * error + K_r * rate_error
 
 
+def held_object_forces(closure, data, q, v, qdd, robot):
+    """u with the closed chain's accelerations a(u)[robot] = q''_d in the least-squares, least-norm sense.
+
+    Constrained dynamics are affine in the input: a(u) = a_0 + B u, B column i = a(e_i) - a_0 (the weld
+    forces adjust linearly). closure : components.dynamics.closure.Closure at the measured grip offsets;
+    q, v : (nv,) including the object; qdd : (nv,) desired (robot part used); robot : slice of the
+    actuated coordinates. Returns u, (m,). Internal (null-space) forces are left at zero norm.
+    """
+    tau = np.zeros(q.shape[0])
+    a0 = closure.acceleration(data, q, v, tau)[robot].copy()
+    B = np.empty((a0.size, a0.size))
+    for i in range(a0.size):
+        tau[:] = 0.0
+        tau[robot.start + i] = 1.0
+        B[:, i] = closure.acceleration(data, q, v, tau)[robot] - a0
+    return np.linalg.lstsq(B, qdd[robot] - a0, rcond=1e-10)[0]
+
+
 def body_force(f_I, theta0):
     """Base force in the body frame, Wang's f_c = R(theta_0)^T f_I. f_I : (2,) in I (N); theta0 (rad)."""
     c, s = np.cos(theta0), np.sin(theta0)
@@ -113,13 +142,23 @@ class ManeuverControl:
         return cls(PlantParameters.from_signals(merged), gains)
 
     # ------------------------------------------------------------------ the laws
-    def _state(self, s):
-        require_finite(s, MEASUREMENTS)
+    def _state(self, s, held=False):
+        """(q, v) of the nominal model; the object's coordinates are measured when it is held, else 0."""
+        require_finite(s, MEASUREMENTS + (OBJECT_STATE if held else ()))
         base = [s["base.x"], s["base.y"], s["base.theta"]]
         rates = [s["base.vx"], s["base.vy"], s["base.omega"]]
-        q = pack_configuration(self.layout, base, [s[n] for n in self.q_names], [0.0, 0.0, 0.0])
-        v = pack_configuration(self.layout, rates, [s[n.replace(".q", ".qd")] for n in self.q_names], [0.0] * 3)
+        pose = [s["object.x"], s["object.y"], s["object.theta"]] if held else [0.0] * 3
+        twist = [s["object.vx"], s["object.vy"], s["object.omega"]] if held else [0.0] * 3
+        q = pack_configuration(self.layout, base, [s[n] for n in self.q_names], pose)
+        v = pack_configuration(self.layout, rates, [s[n.replace(".q", ".qd")] for n in self.q_names], twist)
         return q, v
+
+    def _held_forces(self, q, v, qdd):
+        """Wang's law on the closed chain: the object welded to the hands where they hold it now."""
+        pin.framesForwardKinematics(self.model, self.data, q)
+        grips = self.params.object.grips
+        closure = Closure(self.model, self.layout, grips, hand_poses_in_grips(self.data, self.layout, q, grips))
+        return held_object_forces(closure, self.data, q, v, qdd, self.robot)
 
     def _setpoints(self, s):
         base = [s["setpoint.base.x"], s["setpoint.base.y"], s["setpoint.base.theta"]]
@@ -147,8 +186,11 @@ class ManeuverControl:
             raise InputError(f"input maneuver must be one of {sorted(MANEUVERS)}, got {maneuver}")
         if maneuver != REST:
             require_finite(signals, SETPOINTS)
-        q, v = self._state(signals)
+        held = bool(signals["grasped"])
+        q, v = self._state(signals, held)
         qdd = self.desired_acceleration(maneuver, q, v, self._setpoints(signals) if maneuver != REST else q)
+        if held:
+            return self._held_forces(q, v, qdd), q
         H = pin.crba(self.model, self.data, q)
         H = np.triu(H) + np.triu(H, 1).T   # crba fills the upper triangle only
         bias = pin.nonLinearEffects(self.model, self.data, q, v)

@@ -162,3 +162,35 @@ def test_non_finite_state_and_unknown_maneuver(ctrl):
         ctrl.outputs(controller_signals(**{"arm1.qd2": float("nan"), "maneuver": HEADING}))
     with pytest.raises(InputError, match="maneuver"):
         ctrl.outputs(controller_signals(maneuver=7))
+
+
+def test_held_object_law_gives_the_commanded_accelerations(ctrl):
+    """Grasped (plant started welded at Wang's grasp configuration, turning rigidly about the base centroid at
+    0.2 rad/s), heading maneuver: the plant's constrained accelerations under the controller's output equal
+    q''_d = (0, 0, Kp dtheta - Kr omega, 0, 0, 0, 0) (joints locked, centroid held) to 1e-9."""
+    from components.geometry import ObjectGeometry, RetreatSettings, RobotGeometry
+    from components.supervisor.plan import grasp_configuration
+    geometry, obj = RobotGeometry.from_parameters(I.WANG_ROBOT), ObjectGeometry.from_parameters(I.WANG_OBJECT)
+    base, q = grasp_configuration(geometry, obj, (0.0, 0.0, 0.0), RetreatSettings())
+    p = default_signals()
+    p.update(I.WANG_ROBOT)
+    p.update(I.WANG_OBJECT)
+    p.update({"base.x0": base[0], "base.y0": base[1], "base.theta0": 0.0, "object.x0": 0.0, "object.y0": 0.0,
+              "object.theta0": 0.0, "grasped0": True, "solve_ik0": True, "base.omega0": 0.2,
+              "object.omega0": 0.2, "object.vx0": 0.2 * base[1], "object.vy0": -0.2 * base[0]})
+    p.update({f"arm{a}.q{k}_0": q[a - 1][k - 1] for a in (1, 2) for k in (1, 2)})
+    plant = DualArmPlantModel.from_parameters(p)
+    inputs = {pp.name: pp.start for pp in I.plant_inputs()}
+    sig = plant.outputs(inputs)
+    cmd = command(HEADING, x=sig["base.x"], y=sig["base.y"], theta=0.5,
+                  q={k: sig[k] for k in Q0})
+    signals = controller_signals(**cmd)
+    signals.update({n: sig[n] for n in STATE + tuple(p.name for p in I.held_object_inputs())})
+    inputs.update(ctrl.outputs(signals))
+    nv = plant.nv
+    a = plant.acceleration(plant.x[:nv], plant.x[nv:], plant.generalized_forces(inputs))
+    omega = sig["base.omega"]
+    expected = np.zeros(7)
+    expected[2] = 1.0 * 0.5 - 2.0 * omega
+    assert omega == pytest.approx(0.2) and max(abs(sig[f"arm{a}.qd{k}"]) for a in (1, 2) for k in (1, 2)) < 1e-12
+    assert np.allclose(a[:7], expected, atol=1e-9)

@@ -149,6 +149,20 @@ def test_heading_maneuver_in_the_system_follows_eq_29(runs):
         assert np.max(error) < error[0] + 1e-4 and error[0] < 1e-3
 
 
+def test_carrying_keeps_the_joints_locked_and_the_heading_law(runs):
+    """P3 with the object held (controller on the closed chain): joints within 1e-6 rad of their locked values
+    (3e-11 measured; 0.05 rad with a robot-only model), the carry heading maneuver within 0.5 % of (29)."""
+    data, _, _ = runs(1)
+    rows = np.flatnonzero((data["supervisor.phase"] == 3) & (data["plant.grasped"] > 0.5))
+    for name in (f"arm{a}.q{k}" for a in (1, 2) for k in (1, 2)):
+        assert np.max(np.abs(data[f"plant.{name}"][rows] - data[f"supervisor.setpoint.{name}"][rows])) < 1e-6
+    turn = rows[data["supervisor.maneuver"][rows] == 1]
+    t = data["time"][turn] - data["time"][turn[0]]
+    e = np.angle(np.exp(1j * (data["supervisor.setpoint.base.theta"][turn] - data["plant.base.theta"][turn])))
+    predicted = (e[0] + (-data["plant.base.omega"][turn][0] + e[0]) * t) * np.exp(-t)
+    assert abs(e[0]) > 0.1 and np.max(np.abs(e - predicted)) < 5e-3 * abs(e[0])
+
+
 def test_case_1_writes_plots_animation_and_metrics(runs):
     _, _, out = runs(1)
     for name in ("phases.png", "capture.gif", "results.csv"):
