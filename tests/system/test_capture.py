@@ -74,6 +74,12 @@ def test_phases_complete_with_the_case_s_retreat(runs, case):
     phases = data["supervisor.phase"]
     order = [int(p) for i, p in enumerate(phases) if i == 0 or p != phases[i - 1]]
     assert order == [0, 1, 2, 3, 4]
+    names = [f"supervisor.setpoint.base.{c}" for c in ("x", "y", "theta")]
+    names += [f"supervisor.setpoint.arm{a}.q{k}" for a in (1, 2) for k in (1, 2)]
+    # Two variables at most per maneuver. At the grasp every held set-point is re-latched to the measured
+    # state (joints and attitude move by < 1e-5 there): changes below 1e-4 (m, rad) are not moves.
+    setpoints = np.column_stack([data[n] for n in names])[1:]   # row 0: before the first plan
+    assert np.max(np.count_nonzero(np.abs(np.diff(setpoints, axis=0)) > 1e-4, axis=1)) <= 2
 
 
 @pytest.mark.parametrize("case", CASES)
