@@ -13,7 +13,6 @@ so a direct-feedthrough block (e.g. a controller whose output depends on its
 input) adds no step of delay. Inputs no output depends on are set just before
 the instance's next fmi2DoStep.
 """
-import numpy as np
 from fmpy.fmi2 import fmi2Terminated
 
 from system import graph

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from system import checks
 from system.runtime import default_session
-from system.ssp import NS, OSP_ANNOTATION, OUR_ANNOTATION, q
+from system.ssp import OSP_ANNOTATION, OUR_ANNOTATION, q
 
 CONNECTOR_KINDS = ("input", "output", "parameter", "calculatedParameter")
 

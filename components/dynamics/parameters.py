@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from components.errors import ConfigurationError
-from components.interfaces import ARMS, MAX_LINKS
+from components.interfaces import ARMS, MAX_LINKS, plant_parameters
 
 INTEGRATOR_METHODS = ("DOP853", "DOPRI5")   # scipy.integrate.ode backends (Hairer), case-insensitive
 
@@ -158,5 +158,4 @@ def _integrator(p):
 
 def default_signals():
     """The plant's parameters at their defaults (Zhao et al.), as a name -> value dict."""
-    from components.interfaces import plant_parameters
     return {port.name: port.start for port in plant_parameters()}

@@ -13,7 +13,7 @@ import pinocchio as pin
 from scipy.integrate import ode
 from scipy.optimize import least_squares
 
-from components.dynamics.closure import NO_OFFSET, Closure, hand_poses_in_grips, mass_weighted_correction
+from components.dynamics.closure import Closure, hand_poses_in_grips, mass_weighted_correction
 from components.dynamics.model import build_model, pack_configuration
 from components.dynamics.outputs import plant_outputs
 from components.dynamics.parameters import PlantParameters

@@ -5,7 +5,6 @@ the centroid's path must not depend on how the 0.2 s are cut into steps,
 beyond the integrator's tolerance (rtol 1e-10: positions to ~1e-10 m).
 """
 import numpy as np
-import pytest
 
 from components.dynamics.parameters import default_signals
 from components.dynamics.plant import DualArmPlantModel

@@ -2,7 +2,6 @@
 import json
 import types
 
-import pytest
 from fmpy.util import read_csv
 
 from system import cli, scenarios
