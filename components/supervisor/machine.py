@@ -11,7 +11,7 @@ P1 alignment: [case 4: joint set-points, one joint each, base held] -> retreat a
    joint angles of the grasp, arm 1 then arm 2 (Fig. 5d, base held).
 P2 acquisition: straight translation along n_O to the grasp pose, joints locked, `grasp`
    true: the plant engages once both hands are within its capture tolerances.
-P3 task: heading, then translation, carrying the object (joints locked) until it sits at
+P3 task: hold the base, then heading, then translation, carrying the object (joints locked) until it sits at
    `dest.*` and everything is still; release; straight back-away along -n_R; rest -> 4.
 
 Any goal found unreachable or inadmissible aborts: phase -1, maneuver 0 (every rate
@@ -127,7 +127,9 @@ class PhaseSupervisorModel:
         dest = (self.p["dest.x"], self.p["dest.y"], self.p["dest.theta"])
         x, y, theta = carry_base_pose((state.x, state.y, state.theta), obj_pose, dest)
         self.sp = list(self._vector(state))   # lock the joints where the grasp found them
-        return [_maneuver(TASK, HEADING, {"theta": theta}, "carry: heading, position held", grasp=True),
+        # The base stops where the grasp closed (about capture.position short of the grasp pose) before turning.
+        return [_maneuver(TASK, TRANSLATION, {"x": state.x, "y": state.y}, "grasped: base held", grasp=True),
+                _maneuver(TASK, HEADING, {"theta": theta}, "carry: heading, position held", grasp=True),
                 _maneuver(TASK, TRANSLATION, {"x": x, "y": y}, "carry: straight translation", until="still",
                           grasp=True),
                 _maneuver(TASK, TRANSLATION, {}, "release, base held", until="released")]
