@@ -18,7 +18,6 @@ Any goal found unreachable or inadmissible aborts: phase -1, maneuver 0 (every r
 damped to zero), a warning that says why. The block is not direct feedthrough: each
 step reads the measurements at its start and sets the outputs for the next interval.
 """
-from math import pi
 
 import numpy as np
 
