@@ -90,8 +90,8 @@ class FmuHarness:
             var = self._variable(name)
             setter = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger,
                       "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}[var.type]
-            if var.type == "String":
-                value = value.encode() if isinstance(value, str) else value
+            if var.type == "String":   # fmpy's setString encodes str itself
+                value = value.decode() if isinstance(value, bytes) else value
             self._call(f"fmi2Set{var.type}({name})", setter, [var.valueReference], [value])
 
     def get(self, name):
