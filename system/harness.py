@@ -98,7 +98,8 @@ class FmuHarness:
         var = self._variable(name)
         getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger,
                   "Boolean": self.fmu.getBoolean, "String": self.fmu.getString}[var.type]
-        return self._call(f"fmi2Get{var.type}({name})", getter, [var.valueReference])[0]
+        value = self._call(f"fmi2Get{var.type}({name})", getter, [var.valueReference])[0]
+        return value.decode() if isinstance(value, bytes) else value
 
     def outputs(self, names=None):
         """Current values of `names` (default: every output) as a dict."""
