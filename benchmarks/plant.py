@@ -131,7 +131,7 @@ def direct_breakdown(values, torques):
         forces = b.generalized_forces(signals)
         calls["rhs"], calls["time"] = 0, 0.0
         started = time.perf_counter()
-        x = b._integrate(forces, k * H, H)
+        x = b._integrate(signals, k * H, H)
         parts["integrate"].append(time.perf_counter() - started)
         rhs_counts.append(calls["rhs"])
         parts["rhs"].append(calls["time"])
