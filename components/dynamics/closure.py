@@ -93,6 +93,22 @@ class Closure:
         """Largest hand error (m, and rad counted as m at 1 m). Needs frame placements."""
         return float(np.max(np.abs(self.hand_errors(data, q))))
 
+    def rates(self, data, q, v):
+        """The rate of `hand_errors`, (6,), from frame velocities: equal to `jacobian(data, q) @ v`, cheaper."""
+        pin.forwardKinematics(self.model, data, q, v)
+        pin.updateFramePlacements(self.model, data)
+        rates = np.empty(6)
+        for i, (ee, grip, target) in enumerate(zip(self.layout.ee_frames, self.layout.grip_frames, self.target_poses(q))):
+            hand = pin.getFrameVelocity(self.model, data, ee, _LWA)
+            point = pin.getFrameVelocity(self.model, data, grip, _LWA)
+            p_grip = data.oMf[grip].translation
+            omega = point.angular[2]
+            linear_h, linear_g = hand.linear, point.linear
+            rates[3 * i] = linear_h[0] - (linear_g[0] - omega * (target[1] - p_grip[1]))
+            rates[3 * i + 1] = linear_h[1] - (linear_g[1] + omega * (target[0] - p_grip[0]))
+            rates[3 * i + 2] = hand.angular[2] - omega
+        return rates
+
     def project(self, data, q, v, iterations=4, threshold=1e-13):
         """Project (q, v) onto the closed chain: Gauss-Newton position steps in the M metric, then velocities.
 
@@ -102,20 +118,18 @@ class Closure:
         """
         q = q.copy()
         for _ in range(iterations):
-            pin.computeJointJacobians(self.model, data, q)
-            pin.updateFramePlacements(self.model, data)
+            pin.framesForwardKinematics(self.model, data, q)
             error = self.hand_errors(data, q).ravel()
             if np.max(np.abs(error)) < threshold:
                 break
-            q += mass_weighted_correction(self.model, data, q, self.jacobian(data, q), error)
-        else:
             pin.computeJointJacobians(self.model, data, q)
-            pin.updateFramePlacements(self.model, data)
-        jacobian = self.jacobian(data, q)
-        rate = jacobian @ v
+            q += mass_weighted_correction(self.model, data, q, self.jacobian(data, q), error)
+        rate = self.rates(data, q, v)
         if np.max(np.abs(rate)) < threshold:
             return q, v
-        return q, v + mass_weighted_correction(self.model, data, q, jacobian, rate)
+        pin.computeJointJacobians(self.model, data, q)
+        pin.updateFramePlacements(self.model, data)
+        return q, v + mass_weighted_correction(self.model, data, q, self.jacobian(data, q), rate)
 
     def wrenches(self, data):
         """Wrench (fx, fy, mz) each hand applies to the object, in I, about its grip point, (2, 3).
