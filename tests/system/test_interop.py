@@ -97,7 +97,8 @@ def _fmpy_series(path, initial_values, columns):
         return fmu.run(5 * STEP, STEP, outputs=columns)
 
 
-@pytest.mark.parametrize("name", ["DualArmPlant", "ObjectTrajectory", "ObjectTrajectoryC", "CoordinatedController"])
+@pytest.mark.parametrize("name", ["DualArmPlant", "ObjectTrajectory", "ObjectTrajectoryC", "CoordinatedController",
+                                  "ManeuverController", "PhaseSupervisor"])
 def test_each_fmu_alone_in_libcosim_gives_the_fmpy_outputs(name, built_fmu):
     path = built_fmu(name)
     initial = {}
