@@ -68,13 +68,21 @@ def _observe(execution, columns):
     from libcosimpy.CosimObserver import CosimObserver
     observer = CosimObserver.create_time_series()
     execution.add_observer(observer)
-    references = {}
+    references, not_real = {}, []
     for info in execution.slave_infos():
         for variable in execution.slave_variables(info.index):
-            references[f"{info.name.decode()}.{variable.name.decode()}"] = (info.index, variable.reference)
+            name = f"{info.name.decode()}.{variable.name.decode()}"
+            references[name] = (info.index, variable.reference)
+            if variable.type != CosimVariableType.REAL.value:
+                not_real.append(name)
     missing = [c for c in columns if c not in references]
     if missing:
         raise KeyError(f"libcosim has no variable {', '.join(missing)}")
+    # Observing a non-Real variable as Real makes libcosim call fmi2GetReal on it: a pythonfmu FMU answers
+    # fmi2Fatal and libcosim aborts the whole process. Refuse it here instead.
+    wrong = [c for c in columns if c in not_real]
+    if wrong:
+        raise TypeError(f"only Real variables can be observed here, not {', '.join(wrong)}")
     for column in columns:
         observer.start_time_series(*references[column], CosimVariableType.REAL)
     return observer, references

@@ -16,6 +16,7 @@ import pytest
 import system
 from system.errors import WiringError
 from system.harness import FmuHarness
+from system.runtime import default_session
 from system.ssp_export import export_ssp
 from system.toml_format import read_toml
 
@@ -47,7 +48,7 @@ def sampled_like_libcosim(description):
 def libcosim_series(tracking, tmp_path_factory):
     path = export_ssp(tracking, tmp_path_factory.mktemp("ssp") / "tracking.ssp")
     ours = system.run(sampled_like_libcosim(tracking), stop_time=STOP).data
-    columns = [c for c in ours.dtype.names if c.startswith("plant.") and c != "plant.grasped"]
+    columns = [c for c in ours.dtype.names if c.startswith("plant.") and c != "plant.grasped"]   # all Real
     return path, ours, columns, run_ssp(path, STEP, N_STEPS, columns)
 
 
@@ -107,10 +108,10 @@ def test_each_fmu_alone_in_libcosim_gives_the_fmpy_outputs(name, built_fmu):
     elif name == "CoordinatedController":   # a consistent grasped state and the paper's X_d(0) as inputs
         plant = _initial_outputs(built_fmu("DualArmPlant"))
         desired = _initial_outputs(built_fmu("ObjectTrajectory"))
-        inputs = {v.name for v in FmuHarness(path).description.modelVariables if v.causality == "input"}
+        inputs = {v.name for v in default_session().model_description(path).modelVariables if v.causality == "input"}
         initial = {k: v for k, v in {**plant, **desired}.items() if k in inputs and not isinstance(v, bool)}
-    with FmuHarness(path) as probe:
-        columns = [n for n, v in probe.variables.items() if v.causality == "output" and v.type == "Real"]
+    columns = [v.name for v in default_session().model_description(path).modelVariables
+               if v.causality == "output" and v.type == "Real"]
     ours = _fmpy_series(path, initial, columns)
     theirs = run_fmu(path, STEP, 5, columns, initial_values=initial)
     for column in columns:
@@ -183,3 +184,23 @@ def test_every_mismatch_of_a_swapped_fmu_is_named_in_one_error(tracking, built_f
     message = str(err.value)
     assert "xd.alpha" in message and "xd.vx" in message and "unit" in message
     assert len(err.value.problems) >= 3 and "cannot read" not in message
+
+
+CAPTURE_FMUS = ("DualArmPlant", "PhaseSupervisor", "ManeuverController")
+
+
+def test_libcosim_runs_the_capture_export_like_our_master(built_fmu, fmu_dir, tmp_path):
+    """capture (case 1 start) exported to SSP: libcosim and our master, both sampling, 2 s of the retreat."""
+    for name in CAPTURE_FMUS:
+        built_fmu(name)
+    shutil.copy(SYSTEMS / "capture.toml", fmu_dir / "capture.toml")
+    description = sampled_like_libcosim(read_toml(fmu_dir / "capture.toml"))
+    path = export_ssp(description, tmp_path / "capture.ssp")
+    ours = system.run(description, stop_time=2.0).data
+    plant = {v.name: v for v in default_session().model_description(built_fmu("DualArmPlant")).modelVariables}
+    columns = [c for c in ours.dtype.names if c.startswith("plant.")
+               and plant[c[6:]].causality == "output" and plant[c[6:]].type == "Real"]
+    theirs = run_ssp(path, STEP, 200, columns)
+    assert np.ptp(ours["plant.base.x"]) + np.ptp(ours["plant.base.y"]) > 1e-3   # the robot does move
+    for column in columns:
+        np.testing.assert_allclose(theirs[column][1], ours[column], rtol=0, atol=1e-9, err_msg=column)
