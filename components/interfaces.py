@@ -424,18 +424,22 @@ def supervisor_inputs():
 def supervisor_outputs():
     """Phase, active maneuver, set-points, grasp, and diagnostics; none is direct feedthrough (set by each step)."""
     phases = ", ".join(f"{k} {v}" for k, v in PHASES.items())
+    measured = tuple(p.name for p in supervisor_inputs())
     ports = [_out("phase", None, f"phase of Wang's strategy: {phases}", kind="Integer", start=0),
              _out("grasp", None, "close the grippers (true during the final approach and while carrying)",
                   kind="Boolean", start=False),
              _out("retreat.case", None, "case (1-4) of sec. 4.1 used for the first retreat; 0 if none was needed",
                   kind="Integer", start=0),
              _out("plan.step", None, "number of maneuvers begun so far", kind="Integer", start=0),
-             _out("approach.dp1", "m", "||Delta p^1||: end-effector 1 to grip point 1, from measurements"),
-             _out("approach.dp2", "m", "||Delta p^2||: end-effector 2 to grip point 2, from measurements"),
-             _out("approach.dn", None, "||Delta n|| = ||n_R - n_O|| (unit vectors; 2 sin(angle / 2))"),
-             _out("clearance", "m", "exact distance between the robot's domain and the object (0 when touching)"),
-             _out("task.dx", "m", "object x minus dest.x (vision)"), _out("task.dy", "m", "object y minus dest.y"),
-             _out("task.dtheta", "rad", "object attitude minus dest.theta, wrapped to [-pi, pi)")]
+             # Diagnostics of the measurements: in initialization mode computed from the inputs set there.
+             _out("approach.dp1", "m", "||Delta p^1||: end-effector 1 to grip point 1, from measurements", (), measured),
+             _out("approach.dp2", "m", "||Delta p^2||: end-effector 2 to grip point 2, from measurements", (), measured),
+             _out("approach.dn", None, "||Delta n|| = ||n_R - n_O|| (unit vectors; 2 sin(angle / 2))", (), measured),
+             _out("clearance", "m", "exact distance between the robot's domain and the object (0 when touching)",
+                  (), measured),
+             _out("task.dx", "m", "object x minus dest.x (vision)", (), measured),
+             _out("task.dy", "m", "object y minus dest.y", (), measured),
+             _out("task.dtheta", "rad", "object attitude minus dest.theta, wrapped to [-pi, pi)", (), measured)]
     command = as_outputs(maneuver_command())
     return tuple(ports) + command
 

@@ -51,6 +51,7 @@ class PhaseSupervisorModel:
         self.messages = []
         self.diagnostics = {name: 0.0 for name in ("approach.dp1", "approach.dp2", "approach.dn", "clearance",
                                                    "task.dx", "task.dy", "task.dtheta")}
+        self._diagnosed = False   # True once a step (or a restored state) has set the diagnostics
         self.step_index = 0
 
     @classmethod
@@ -207,9 +208,13 @@ class PhaseSupervisorModel:
             except GoalUnreachable as err:
                 self._abort(str(err), grasped)
         self._update_diagnostics(state, obj_pose)
+        self._diagnosed = True
         return self.outputs(signals)
 
     def outputs(self, signals):
+        if not self._diagnosed:   # initialization mode: the diagnostics of the measurements set there
+            state, _, obj_pose, _ = self._measure(signals)
+            self._update_diagnostics(state, obj_pose)
         active = self.queue[0]["kind"] if self.phase in (ALIGNMENT, ACQUISITION, TASK) and self.queue else REST
         out = {"phase": self.phase, "maneuver": active, "grasp": bool(self.grasp), "retreat.case": self.case,
                "plan.step": self.step_index}
@@ -233,3 +238,4 @@ class PhaseSupervisorModel:
     def set_state(self, state):
         self.phase, self.queue, self.grasp, self.case = state["phase"], state["queue"], state["grasp"], state["case"]
         self.sp, self.step_index, self.diagnostics = state["sp"], state["step"], dict(state["diagnostics"])
+        self._diagnosed = True
