@@ -18,6 +18,7 @@ pythonfmu 0.7.0 double-releases its Python objects on fmi2FreeInstance).
 built, which otherwise surfaces as an opaque pythonfmu `findClass` error.
 """
 import re
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -64,6 +65,24 @@ def built_fmu(fmu_dir):
             paths[name] = fmu_dir / f"{name}.fmu"
         return paths[name]
     return get
+
+
+@pytest.fixture(scope="session")
+def project_system(built_fmu, fmu_dir):
+    """project_system(name) -> the SystemDescription of system/systems/NAME.toml, run on this test run's FMUs.
+
+    Its instances' FMUs are built (once) and the file is copied beside them, since a description
+    resolves its FMU paths relative to itself.
+    """
+    from system.toml_format import read_toml
+
+    def load(name):
+        source = ROOT / "system" / "systems" / f"{name}.toml"
+        for component in read_toml(source).elements:
+            built_fmu(Path(component.source).stem)
+        shutil.copy(source, fmu_dir / source.name)
+        return read_toml(fmu_dir / source.name)
+    return load
 
 
 def _require_same_sources(fmu_path, entry_script):

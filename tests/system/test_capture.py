@@ -6,8 +6,6 @@ independently of the supervisor's own diagnostics.
 """
 import json
 import logging
-import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,9 +15,7 @@ from components.geometry import (ObjectGeometry, RobotGeometry, RobotState, clea
                                  robot_object_distance, self_contacts)
 from system.execution import run
 from system.scenarios import capture
-from system.toml_format import read_toml
 
-SYSTEM = Path(__file__).resolve().parents[2] / "system" / "systems" / "capture.toml"
 GEOMETRY = RobotGeometry.from_parameters({**{p.name: p.start for p in I.robot_geometry_parameters()}})
 OBJECT = ObjectGeometry.from_parameters({p.name: p.start for p in I.object_parameters()})
 CAPTURE_POSITION, CAPTURE_SPEED = 0.01, 0.05   # the plant's default capture tolerances (m, m/s)
@@ -27,11 +23,9 @@ EPS_A, EPS_BAR = 0.1, 0.05                     # the supervisor's settings in ca
 
 
 @pytest.fixture(scope="module")
-def description(built_fmu, fmu_dir):
-    for name in ("DualArmPlant", "PhaseSupervisor", "ManeuverController"):
-        built_fmu(name)
-    shutil.copy(SYSTEM, fmu_dir / SYSTEM.name)
-    return read_toml(fmu_dir / SYSTEM.name)
+def description(project_system):
+    """capture.toml on the FMUs built for this test run."""
+    return project_system("capture")
 
 
 @pytest.fixture(scope="module")

@@ -6,9 +6,7 @@ one step late. Our master propagates feedthrough at each communication point (no
 agree exactly when our master samples like libcosim does (`feedthrough = "sampled"` in the description);
 with its default they differ by that one step of delay, which the test measures too.
 """
-import shutil
 import zipfile
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,24 +16,19 @@ from system.errors import WiringError
 from system.harness import FmuHarness
 from system.runtime import default_session
 from system.ssp_export import export_ssp
-from system.toml_format import read_toml
 
 pytest.importorskip("libcosimpy.CosimExecution", reason="libcosimpy is not installed")
 from system.libcosim import run_fmu, run_ssp  # noqa: E402
 
-SYSTEMS = Path(__file__).resolve().parents[2] / "system" / "systems"
-TRACKING_FMUS = ("DualArmPlant", "ObjectTrajectory", "CoordinatedController")
 STEP, STOP = 0.01, 1.0
 N_STEPS = round(STOP / STEP)
 
 
 @pytest.fixture(scope="module")
-def tracking(built_fmu, fmu_dir):
-    """tracking.toml beside the FMUs built for this test run, with parameters that differ from the FMU defaults."""
-    for name in TRACKING_FMUS + ("ObjectTrajectoryC",):
-        built_fmu(name)
-    shutil.copy(SYSTEMS / "tracking.toml", fmu_dir / "tracking.toml")
-    description = read_toml(fmu_dir / "tracking.toml")
+def tracking(project_system, built_fmu):
+    """tracking.toml on this test run's FMUs, with parameters that differ from the FMU defaults."""
+    built_fmu("ObjectTrajectoryC")   # for the swap
+    description = project_system("tracking")
     # Not the FMUs' defaults: if libcosim took the defaults instead of the SSP's bindings, the runs would differ.
     return description.with_overrides({"trajectory.x.amplitude": 0.15, "controller.gain.kp": 90.0})
 
@@ -186,15 +179,9 @@ def test_every_mismatch_of_a_swapped_fmu_is_named_in_one_error(tracking, built_f
     assert len(err.value.problems) >= 3 and "cannot read" not in message
 
 
-CAPTURE_FMUS = ("DualArmPlant", "PhaseSupervisor", "ManeuverController")
-
-
-def test_libcosim_runs_the_capture_export_like_our_master(built_fmu, fmu_dir, tmp_path):
+def test_libcosim_runs_the_capture_export_like_our_master(project_system, built_fmu, tmp_path):
     """capture (case 1 start) exported to SSP: libcosim and our master, both sampling, 2 s of the retreat."""
-    for name in CAPTURE_FMUS:
-        built_fmu(name)
-    shutil.copy(SYSTEMS / "capture.toml", fmu_dir / "capture.toml")
-    description = sampled_like_libcosim(read_toml(fmu_dir / "capture.toml"))
+    description = sampled_like_libcosim(project_system("capture"))
     path = export_ssp(description, tmp_path / "capture.ssp")
     ours = system.run(description, stop_time=2.0).data
     plant = {v.name: v for v in default_session().model_description(built_fmu("DualArmPlant")).modelVariables}

@@ -1,6 +1,5 @@
 """The `tracking` system (Zhao et al. sec. 4) run by the master on the built FMUs: metrics, figures, no extra delay."""
 import json
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -8,18 +7,14 @@ import pytest
 
 from system.execution import run
 from system.scenarios import tracking
-from system.toml_format import read_toml
 
 SYSTEM = Path(__file__).resolve().parents[2] / "system" / "systems" / "tracking.toml"
 
 
 @pytest.fixture(scope="module")
-def description(built_fmu, fmu_dir):
-    """tracking.toml next to the FMUs built for this test run (its FMU paths are relative to the file)."""
-    for name in ("DualArmPlant", "ObjectTrajectory", "CoordinatedController"):
-        built_fmu(name)
-    shutil.copy(SYSTEM, fmu_dir / SYSTEM.name)
-    return read_toml(fmu_dir / SYSTEM.name)
+def description(project_system):
+    """tracking.toml on the FMUs built for this test run."""
+    return project_system("tracking")
 
 
 @pytest.fixture(scope="module")
