@@ -76,11 +76,13 @@ class BlockSlave(Fmi2Slave):
                     getter=getter, setter=setter), nested=False)
 
     def _write(self, name, value, causality):
-        self.signals[name] = value
         if causality == Causality.parameter:
+            if self._initialized:   # fixed parameters: FMI 2 allows setting them only before initialization ends
+                self._fail(errors.ConfigurationError(
+                    f"{name} is a fixed parameter and cannot be set after initialization (got {value!r})"))
             self._rebuild = True
-            self._stale = True
-        elif self.FEEDTHROUGH or not self._initialized:
+        self.signals[name] = value
+        if causality == Causality.parameter or self.FEEDTHROUGH or not self._initialized:
             self._stale = True
 
     def _read_output(self, name):
