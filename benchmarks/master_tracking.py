@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import system  # noqa: E402
-from system.libcosim import _nanoseconds, _prepare_ssp  # noqa: E402
+from system.libcosim import nanoseconds, prepare_ssp  # noqa: E402
 from system.ssp_export import export_ssp  # noqa: E402
 
 
@@ -34,10 +34,10 @@ def time_libcosim(ssp, step, stop_time):
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     log_output_level(CosimLogLevel.WARNING)
-    _prepare_ssp(ssp)
+    prepare_ssp(ssp)
     started = time.perf_counter()
-    execution = CosimExecution.from_ssp_file(str(ssp), step_size=_nanoseconds(step))
-    execution.simulate_until(round(stop_time / step) * _nanoseconds(step))
+    execution = CosimExecution.from_ssp_file(str(ssp), step_size=nanoseconds(step))
+    execution.simulate_until(round(stop_time / step) * nanoseconds(step))
     return time.perf_counter() - started
 
 

@@ -6,7 +6,7 @@
 
 libcosim runs in this process. Two things this module takes care of:
 - pythonfmu FMUs: every fmi2Instantiate of pythonfmu 0.7.0 consumes one reference to its
-  entry module's namespace (see `system.runtime._keep_entry_module`); libcosim's own
+  entry module's namespace (see `system.runtime.keep_entry_module`); libcosim's own
   instantiations must be compensated like ours, or a second instance in the process crashes.
 - libcosimpy 0.0.6 needs the step in integer nanoseconds (a float step of 0.01 s silently
   becomes 0), and its time-series query drops the last sample when step 0 is among the
@@ -17,12 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from system.runtime import _keep_entry_module, default_session
+from system.runtime import keep_entry_module, default_session
 
 NS = 1_000_000_000
 
 
-def _nanoseconds(step):
+def nanoseconds(step):
     step_ns = round(step * NS)
     if step_ns <= 0 or abs(step_ns - step * NS) > 1e-3:
         raise ValueError(f"step {step!r} s is not a whole number of nanoseconds (libcosim's time unit)")
@@ -36,10 +36,10 @@ def prepare_pythonfmu(fmu_path, instances=1):
             return
     directory = default_session().unpack(Path(fmu_path)).directory
     for _ in range(instances):
-        _keep_entry_module(directory)
+        keep_entry_module(directory)
 
 
-def _prepare_ssp(ssp_path):
+def prepare_ssp(ssp_path):
     """Extract the FMUs of an .ssp archive and prepare every pythonfmu one for its instances."""
     from system import ssp
     description = ssp.read_ssp(ssp_path)
@@ -93,10 +93,10 @@ def run_ssp(ssp_path, step, n_steps, columns):
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     log_output_level(CosimLogLevel.WARNING)
-    _prepare_ssp(ssp_path)
-    execution = CosimExecution.from_ssp_file(str(ssp_path), step_size=_nanoseconds(step))
+    prepare_ssp(ssp_path)
+    execution = CosimExecution.from_ssp_file(str(ssp_path), step_size=nanoseconds(step))
     observer, references = _observe(execution, columns)
-    if not execution.simulate_until(n_steps * _nanoseconds(step)):
+    if not execution.simulate_until(n_steps * nanoseconds(step)):
         raise RuntimeError(f"libcosim stopped before {n_steps} steps of {ssp_path}")
     return _series(execution, observer, references, columns, n_steps)
 
@@ -108,13 +108,13 @@ def run_fmu(fmu_path, step, n_steps, columns, initial_values=None, instance="ins
     from libcosimpy.CosimSlave import CosimLocalSlave
     log_output_level(CosimLogLevel.WARNING)
     prepare_pythonfmu(fmu_path)
-    execution = CosimExecution.from_step_size(_nanoseconds(step))
+    execution = CosimExecution.from_step_size(nanoseconds(step))
     index = execution.add_local_slave(CosimLocalSlave(str(fmu_path), instance))
     variables = {v.name.decode(): v.reference for v in execution.slave_variables(index)}
     for name, value in (initial_values or {}).items():
         execution.real_initial_value(index, variables[name], float(value))
     observer, references = _observe(execution, [f"{instance}.{c}" for c in columns])
-    if not execution.simulate_until(n_steps * _nanoseconds(step)):
+    if not execution.simulate_until(n_steps * nanoseconds(step)):
         raise RuntimeError(f"libcosim stopped before {n_steps} steps of {fmu_path}")
     series = _series(execution, observer, references, [f"{instance}.{c}" for c in columns], n_steps)
     return {c: series[f"{instance}.{c}"] for c in columns}

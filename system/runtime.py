@@ -102,7 +102,7 @@ class Session:
             guid=md.guid, unzipDirectory=unpacked.directory,
             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance)
         slave.instanceName = instance
-        _keep_entry_module(unpacked.directory)
+        keep_entry_module(unpacked.directory)
         _guard_library_teardown(slave)
         log = InstanceLog(instance)
         slave.instantiate(callbacks=log.callbacks, loggingOn=True)
@@ -144,7 +144,7 @@ class Session:
         self.close()
 
 
-def _keep_entry_module(directory):
+def keep_entry_module(directory):
     """Work around pythonfmu 0.7.0 over-releasing its entry module's namespace.
 
     Its export library's `findClass`, run by every fmi2Instantiate, calls

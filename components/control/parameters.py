@@ -5,11 +5,11 @@ read and checked by the plant's own dataclasses (`PlantParameters`), so that a
 message names the parameter as the user set it, e.g. "base.mass must be > 0".
 """
 from dataclasses import dataclass
-import math
 
 import numpy as np
 
-from components.dynamics.parameters import PlantParameters, Robot, TargetObject, default_signals
+from components.dynamics.parameters import (PlantParameters, Robot, TargetObject, default_signals, finite_parameter,
+                                            positive_parameter)
 from components.errors import ConfigurationError
 from components.interfaces import ARMS, coordinated_model_parameters
 
@@ -46,28 +46,17 @@ class CoordinatedParameters:
         if nominal.n_links < 3:
             raise ConfigurationError(f"n_links must be >= 3 for a full-rank generalized Jacobian (6 hand coordinates, "
                                      f"2 n_links joints), got {nominal.n_links}")
-        gains = Gains(*(_positive(p, f"gain.{k}") for k in ("kp", "kv", "ki")))
-        limit = _positive(p, "condition.max")
+        gains = Gains(*(positive_parameter(p, f"gain.{k}") for k in ("kp", "kv", "ki")))
+        limit = positive_parameter(p, "condition.max")
         if limit <= 1.0:
             raise ConfigurationError(f"condition.max must be > 1, got {limit!r}")
         return cls(nominal.robot, nominal.object, gains, _wrenches(p, "internal.desired"), _wrenches(p, "internal.initial"),
                    limit)
 
 
-def _positive(p, name):
-    value = float(p[name])
-    if not (math.isfinite(value) and value > 0):
-        raise ConfigurationError(f"{name} must be > 0, got {value!r}")
-    return value
-
-
 def _wrenches(p, prefix):
     values = []
     for a in ARMS:
         for c in WRENCH:
-            name = f"{prefix}{a}.{c}"
-            value = float(p[name])
-            if not math.isfinite(value):
-                raise ConfigurationError(f"{name} must be finite, got {value!r}")
-            values.append(value)
+            values.append(finite_parameter(p, f"{prefix}{a}.{c}"))
     return tuple(values)

@@ -91,14 +91,16 @@ class PlantParameters:
         return cls(_robot(p, n), _object(p), _capture(p), _initial(p, n), _integrator(p))
 
 
-def _positive(p, name):
+def positive_parameter(p, name):
+    """The parameter `name` of `p` as a float, refused (naming it) unless finite and > 0."""
     value = float(p[name])
     if not (math.isfinite(value) and value > 0):
         raise ConfigurationError(f"{name} must be > 0, got {value!r}")
     return value
 
 
-def _finite(p, name):
+def finite_parameter(p, name):
+    """The parameter `name` of `p` as a float, refused (naming it) unless finite."""
     value = float(p[name])
     if not math.isfinite(value):
         raise ConfigurationError(f"{name} must be finite, got {value!r}")
@@ -108,12 +110,12 @@ def _finite(p, name):
 def _robot(p, n):
     arms = []
     for a in ARMS:
-        links = tuple(Link(_positive(p, f"arm{a}.link{k}.length"), _positive(p, f"arm{a}.link{k}.mass"),
-                           _finite(p, f"arm{a}.link{k}.com"), _positive(p, f"arm{a}.link{k}.inertia"))
+        links = tuple(Link(positive_parameter(p, f"arm{a}.link{k}.length"), positive_parameter(p, f"arm{a}.link{k}.mass"),
+                           finite_parameter(p, f"arm{a}.link{k}.com"), positive_parameter(p, f"arm{a}.link{k}.inertia"))
                       for k in range(1, n + 1))
-        arms.append(Arm((_finite(p, f"base.mount{a}.x"), _finite(p, f"base.mount{a}.y")), links))
-    rect = (_positive(p, "base.width"), _positive(p, "base.height"), _finite(p, "base.rect.cx"), _finite(p, "base.rect.cy"))
-    return Robot(_positive(p, "base.mass"), _positive(p, "base.inertia"), rect, tuple(arms))
+        arms.append(Arm((finite_parameter(p, f"base.mount{a}.x"), finite_parameter(p, f"base.mount{a}.y")), links))
+    rect = (positive_parameter(p, "base.width"), positive_parameter(p, "base.height"), finite_parameter(p, "base.rect.cx"), finite_parameter(p, "base.rect.cy"))
+    return Robot(positive_parameter(p, "base.mass"), positive_parameter(p, "base.inertia"), rect, tuple(arms))
 
 
 def parse_outline(text, name="object.outline"):
@@ -131,21 +133,21 @@ def parse_outline(text, name="object.outline"):
 
 
 def _object(p):
-    grips = tuple((_finite(p, f"object.grip{a}.x"), _finite(p, f"object.grip{a}.y"), _finite(p, f"object.grip{a}.theta"))
+    grips = tuple((finite_parameter(p, f"object.grip{a}.x"), finite_parameter(p, f"object.grip{a}.y"), finite_parameter(p, f"object.grip{a}.theta"))
                   for a in ARMS)
-    return TargetObject(_positive(p, "object.mass"), _positive(p, "object.inertia"), parse_outline(p["object.outline"]),
-                        grips, _finite(p, "object.approach"))
+    return TargetObject(positive_parameter(p, "object.mass"), positive_parameter(p, "object.inertia"), parse_outline(p["object.outline"]),
+                        grips, finite_parameter(p, "object.approach"))
 
 
 def _capture(p):
-    return CaptureTolerance(*(_positive(p, f"capture.{k}") for k in ("position", "angle", "speed", "rate")))
+    return CaptureTolerance(*(positive_parameter(p, f"capture.{k}") for k in ("position", "angle", "speed", "rate")))
 
 
 def _initial(p, n):
-    base = tuple(_finite(p, f"base.{k}0") for k in ("x", "y", "theta", "vx", "vy", "omega"))
-    obj = tuple(_finite(p, f"object.{k}0") for k in ("x", "y", "theta", "vx", "vy", "omega"))
-    q = tuple(_finite(p, f"arm{a}.q{k}_0") for a in ARMS for k in range(1, n + 1))
-    qd = tuple(_finite(p, f"arm{a}.qd{k}_0") for a in ARMS for k in range(1, n + 1))
+    base = tuple(finite_parameter(p, f"base.{k}0") for k in ("x", "y", "theta", "vx", "vy", "omega"))
+    obj = tuple(finite_parameter(p, f"object.{k}0") for k in ("x", "y", "theta", "vx", "vy", "omega"))
+    q = tuple(finite_parameter(p, f"arm{a}.q{k}_0") for a in ARMS for k in range(1, n + 1))
+    qd = tuple(finite_parameter(p, f"arm{a}.qd{k}_0") for a in ARMS for k in range(1, n + 1))
     return InitialState(base, q, qd, obj, bool(p["grasped0"]), bool(p["solve_ik0"]))
 
 
@@ -153,7 +155,7 @@ def _integrator(p):
     method = p["integrator.method"]
     if str(method).upper() not in INTEGRATOR_METHODS:
         raise ConfigurationError(f"integrator.method must be one of {', '.join(INTEGRATOR_METHODS)}, got {method!r}")
-    return Integrator(str(method).upper(), _positive(p, "integrator.rtol"), _positive(p, "integrator.atol"))
+    return Integrator(str(method).upper(), positive_parameter(p, "integrator.rtol"), positive_parameter(p, "integrator.atol"))
 
 
 def default_signals():

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from components.dynamics.parameters import parse_outline  # noqa: F401  (re-exported by components.geometry)
 from components.errors import ConfigurationError, InputError
 from components.interfaces import ARMS, MAX_LINKS
 
@@ -128,17 +129,6 @@ class ObjectGeometry:
         grips = tuple((float(p[f"object.grip{a}.x"]), float(p[f"object.grip{a}.y"]),
                        float(p[f"object.grip{a}.theta"])) for a in ARMS)
         return cls(outline, grips, float(p["object.approach"]))
-
-
-def parse_outline(text):
-    """'x1,y1;x2,y2;...' -> ((x1, y1), (x2, y2), ...); ConfigurationError names object.outline."""
-    try:
-        pts = tuple(tuple(float(v) for v in item.split(",")) for item in str(text).split(";") if item.strip())
-    except ValueError as err:
-        raise ConfigurationError(f"object.outline must read 'x1,y1;x2,y2;...', got {text!r} ({err})") from None
-    if any(len(pt) != 2 for pt in pts):
-        raise ConfigurationError(f"object.outline must read 'x1,y1;x2,y2;...', got {text!r}")
-    return pts
 
 
 def _require_positive(name, value):

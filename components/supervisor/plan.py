@@ -172,7 +172,6 @@ def alignment_path(geometry, start, grasp, object_geom, settings, extra_depths=(
     """
     n = np.array(grasp.approach)
     start, s = np.array(start[:2], dtype=float), np.array(grasp.standoff)
-    u = np.array([-n[1], n[0]])
     depth = min(float(np.dot(start - s, n)), 0.0)
     for extra in extra_depths:
         back = start + (depth - extra - np.dot(start - s, n)) * n

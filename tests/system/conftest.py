@@ -79,3 +79,27 @@ def write_system(tmp_path, fmus):
         path.write_text(text)
         return path
     return write
+
+
+GAIN_LOOP = """
+connections = ["integrator.x -> gain.u", "gain.y -> integrator.u"]
+[experiment]
+stop_time = {stop_time}
+step = 0.1
+algorithm = "{algorithm}"
+[instances.integrator]
+fmu = "{{integrator}}"
+parameters = {{ x0 = 1.0 }}
+[instances.gain]
+fmu = "{{gain}}"
+parameters = {{ k = -2.0 }}
+"""
+
+
+@pytest.fixture
+def gain_loop():
+    """gain_loop(stop_time, algorithm) -> TOML of an integrator (x0 = 1) in a loop with a feedthrough gain
+    (k = -2), step 0.1; `write_system` fills in the FMU paths."""
+    def text(stop_time=0.5, algorithm="jacobi"):
+        return GAIN_LOOP.format(stop_time=stop_time, algorithm=algorithm)
+    return text

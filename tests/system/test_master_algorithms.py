@@ -69,25 +69,10 @@ def test_jacobi_and_gauss_seidel_differ(write_system):
     assert not np.array_equal(runs[0].data["delay.y"], runs[1].data["delay.y"])
 
 
-FEEDTHROUGH = """
-connections = ["integrator.x -> gain.u", "gain.y -> integrator.u"]
-[experiment]
-stop_time = 1.2
-step = 0.1
-algorithm = "{algorithm}"
-[instances.integrator]
-fmu = "{integrator}"
-parameters = { x0 = 1.0 }
-[instances.gain]
-fmu = "{gain}"
-parameters = { k = -2.0 }
-"""
-
-
 @pytest.mark.parametrize("algorithm", sorted(ALGORITHMS))
-def test_feedthrough_adds_no_delay(write_system, algorithm):
+def test_feedthrough_adds_no_delay(write_system, gain_loop, algorithm):
     """With a direct-feedthrough gain, u_n = K*x_n at every point: x_{n+1} = x_n + h*(K*x_n)."""
-    result = run_text(write_system, FEEDTHROUGH.replace("{algorithm}", algorithm))
+    result = run_text(write_system, gain_loop(1.2, algorithm))
     x = [1.0]
     for _ in range(N):
         x.append(x[-1] + H * (K * x[-1]))
@@ -181,8 +166,8 @@ fmu = "{counter}"
     np.testing.assert_array_equal(data["counter.even"], [1, 0, 1, 0, 1])
 
 
-def test_parameters_override_in_python_and_session_reuse(write_system):
-    description = system.load_system(write_system(FEEDTHROUGH.replace("{algorithm}", "jacobi")))
+def test_parameters_override_in_python_and_session_reuse(write_system, gain_loop):
+    description = system.load_system(write_system(gain_loop(1.2)))
     with system.Session() as session:
         first = system.run(description, session=session)
         changed = system.run(description.with_overrides({"gain.k": -1.0}), session=session)
@@ -204,7 +189,7 @@ parameters = { k = 0.5 }
 [instances.b]
 fmu = "{gain}"
 parameters = { k = 3.0 }
-""".replace("{ k", "{ k").replace("0 }", "0 }")
+"""
     data = run_text(write_system, text).data
     np.testing.assert_allclose(data["a.y"][1:] / data["a.y"][:-1], 1.5, rtol=1e-15)
 

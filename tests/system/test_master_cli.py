@@ -6,23 +6,10 @@ from fmpy.util import read_csv
 
 from system import cli, scenarios
 
-SYSTEM = """
-connections = ["integrator.x -> gain.u", "gain.y -> integrator.u"]
-[experiment]
-stop_time = 0.5
-step = 0.1
-[instances.integrator]
-fmu = "{integrator}"
-parameters = { x0 = 1.0 }
-[instances.gain]
-fmu = "{gain}"
-parameters = { k = -2.0 }
-"""
 
-
-def test_run_writes_results_summary_and_plot(write_system, tmp_path, capsys):
+def test_run_writes_results_summary_and_plot(gain_loop, write_system, tmp_path, capsys):
     out = tmp_path / "out"
-    code = cli.main(["run", str(write_system(SYSTEM)), "--out", str(out), "--set", "gain.k=-1",
+    code = cli.main(["run", str(write_system(gain_loop())), "--out", str(out), "--set", "gain.k=-1",
                      "--stop-time", "0.3", "--algorithm", "gauss-seidel"])
     assert code == 0, capsys.readouterr().err
     data = read_csv(out / "results.csv")
@@ -34,34 +21,34 @@ def test_run_writes_results_summary_and_plot(write_system, tmp_path, capsys):
     assert (out / "results.png").stat().st_size > 0
 
 
-def test_bad_description_exits_2_naming_the_culprit(write_system, tmp_path, capsys):
-    path = write_system(SYSTEM.replace("gain.y -> integrator.u", "gain.y -> integrator.x"))
+def test_bad_description_exits_2_naming_the_culprit(gain_loop, write_system, tmp_path, capsys):
+    path = write_system(gain_loop().replace("gain.y -> integrator.u", "gain.y -> integrator.x"))
     assert cli.main(["run", str(path), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "'gain.y -> integrator.x'" in err and "Traceback" not in err
     assert not (tmp_path / "o" / "results.csv").exists()
 
 
-def test_bad_set_exits_2(write_system, capsys):
-    assert cli.main(["run", str(write_system(SYSTEM)), "--set", "nobody.k=1"]) == 2
+def test_bad_set_exits_2(gain_loop, write_system, capsys):
+    assert cli.main(["run", str(write_system(gain_loop())), "--set", "nobody.k=1"]) == 2
     assert "nobody" in capsys.readouterr().err
 
 
-def test_fault_exits_3_naming_the_instance(write_system, tmp_path, capsys):
-    text = SYSTEM + '[instances.failer]\nfmu = "{fail}"\nparameters = { fail_time = 0.2 }\n'
+def test_fault_exits_3_naming_the_instance(gain_loop, write_system, tmp_path, capsys):
+    text = gain_loop() + '[instances.failer]\nfmu = "{fail}"\nparameters = { fail_time = 0.2 }\n'
     assert cli.main(["run", str(write_system(text)), "--out", str(tmp_path / "o")]) == 3
     err = capsys.readouterr().err
     assert "failer: fmi2DoStep returned discard at t=0.2" in err and "Traceback" not in err
     assert len(read_csv(tmp_path / "o" / "results.csv")) == 3
 
 
-def test_list_and_export(write_system, tmp_path, capsys):
+def test_list_and_export(gain_loop, write_system, tmp_path, capsys):
     assert cli.main(["list"]) == 0
-    assert cli.main(["export", str(write_system(SYSTEM)), "--ssp", str(tmp_path / "s.ssp")]) == 0
+    assert cli.main(["export", str(write_system(gain_loop())), "--ssp", str(tmp_path / "s.ssp")]) == 0
     assert (tmp_path / "s.ssp").stat().st_size > 0
 
 
-def test_scenario_hook_metrics_and_variants(write_system, tmp_path, monkeypatch, capsys):
+def test_scenario_hook_metrics_and_variants(gain_loop, write_system, tmp_path, monkeypatch, capsys):
     seen = {}
 
     def summarize(results, out_dir):
@@ -73,9 +60,9 @@ def test_scenario_hook_metrics_and_variants(write_system, tmp_path, monkeypatch,
     module.variants = {1: {"parameters": {"gain.k": 0.0}, "stop_time": 0.2}}
     monkeypatch.setattr(scenarios, "load", lambda name: module if name == "hooked" else None)
     out = tmp_path / "out"
-    assert cli.main(["run", str(write_system(SYSTEM, name="hooked")), "--case", "1", "--out", str(out)]) == 0
+    assert cli.main(["run", str(write_system(gain_loop(), name="hooked")), "--case", "1", "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["metrics"] == {"final_x": 1.0} and summary["steps"] == 2
     assert seen["out_dir"] == out and seen["columns"][0] == "time"
-    assert cli.main(["run", str(write_system(SYSTEM, name="hooked")), "--case", "9"]) == 2
+    assert cli.main(["run", str(write_system(gain_loop(), name="hooked")), "--case", "9"]) == 2
     assert "no case '9'" in capsys.readouterr().err

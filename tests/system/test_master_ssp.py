@@ -100,26 +100,12 @@ def test_libcosim_agrees_on_multirate(write_system, tmp_path):
         np.testing.assert_allclose(ours[column][rows], values, rtol=0, atol=1e-12, err_msg=column)
 
 
-FEEDTHROUGH = """
-connections = ["integrator.x -> gain.u", "gain.y -> integrator.u"]
-[experiment]
-stop_time = 0.5
-step = 0.1
-[instances.integrator]
-fmu = "{integrator}"
-parameters = { x0 = 1.0 }
-[instances.gain]
-fmu = "{gain}"
-parameters = { k = -2.0 }
-"""
-
-
-def test_libcosim_delays_direct_feedthrough_by_one_step(write_system, tmp_path):
+def test_libcosim_delays_direct_feedthrough_by_one_step(write_system, gain_loop, tmp_path):
     """Documents the known difference: libcosim reads a feedthrough output before setting its input.
 
     Ours: x_{n+1} = x_n + h*k*x_n. libcosim: x_{n+1} = x_n + h*k*x_{n-1} (x_{-1} = x_0).
     """
-    description = system.load_system(write_system(FEEDTHROUGH))
+    description = system.load_system(write_system(gain_loop(0.5)))
     path = export_ssp(description, tmp_path / "feedthrough.ssp")
     ours = system.run(description).data["integrator.x"]
     _, theirs = libcosim_run(path, 0.1, 5, ["integrator.x"])["integrator.x"]
