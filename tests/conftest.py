@@ -14,20 +14,17 @@ after the test. The harness instantiates through `system.runtime.Session`,
 which works around pythonfmu 0.7.0's second-instantiation bug and keeps
 instances that returned fmi2Fatal unfreed (FMI 2 allows no call after it;
 pythonfmu 0.7.0 double-releases its Python objects on fmi2FreeInstance).
-`open_fmu` adds one check: that components/ did not change since the FMU was
-built, which otherwise surfaces as an opaque pythonfmu `findClass` error.
+An FMU built from other `components` sources than the ones this process imported
+is refused at instantiation with a message saying so (components/fmu/bundle.py).
 """
-import re
 import shutil
 import subprocess
 import sys
-import zipfile
 from pathlib import Path
 
 import pytest
 
-import components  # (import the tree's package first, never an FMU's bundled copy)
-from components.fmu.bundle import source_digest
+import components  # noqa: F401  (import the tree's package first, never an FMU's bundled copy)
 from system.harness import FmuHarness
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -85,29 +82,6 @@ def project_system(built_fmu, fmu_dir):
     return load
 
 
-def _require_same_sources(fmu_path, entry_script):
-    """Fail clearly when components/ changed since the FMU was built.
-
-    The entry script checks the digest of the imported `components` at every
-    fmi2Instantiate (components/fmu/bundle.py); when someone edits the tree
-    during a test run, instantiation fails with an opaque pythonfmu message.
-    """
-    built = re.search(r'require_bundle\("([0-9a-f]{64})"', entry_script)
-    now = source_digest(Path(components.__file__).parent)
-    if built and built.group(1) != now:
-        pytest.fail(f"{Path(fmu_path).name} was built from components {built.group(1)[:12]}, but components/ now "
-                    f"has {now[:12]}: the tree changed during the test run; rerun")
-
-
-def _check_sources(fmu_path):
-    with zipfile.ZipFile(fmu_path) as archive:
-        names = archive.namelist()
-        if "resources/slavemodule.txt" not in names:
-            return
-        module_name = archive.read("resources/slavemodule.txt").decode().strip()
-        _require_same_sources(fmu_path, archive.read(f"resources/{module_name}.py").decode())
-
-
 @pytest.fixture
 def open_fmu():
     """open_fmu(path, **FmuHarness kwargs) -> FmuHarness; every instance is closed after the test.
@@ -118,7 +92,6 @@ def open_fmu():
     opened = []
 
     def open_one(path, **kwargs):
-        _check_sources(path)
         initialize = kwargs.pop("initialize", True)
         harness = FmuHarness(path, initialize=False, **kwargs)
         opened.append(harness)
