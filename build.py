@@ -2,8 +2,11 @@
 
     python build.py [--dest fmus] [NAME ...]
 
-It also compiles the C FMUs of `components/foreign/` with the system's C
-compiler (skipped, with a message, where none is found).
+A Python FMU is pythonfmu's Python side (the `Fmi2Slave` adapter and the bundled
+`components` package, packed by pythonfmu's builder) with this project's own FMI 2
+binary in place of pythonfmu 0.7.0's, which crashes hosts (README, "What an importing
+tool needs"): `components/fmu/native/`, compiled here with the system's C compiler.
+The C FMUs of `components/foreign/` are compiled too.
 
 pythonfmu 0.7.0 writes no units, no output dependencies and no
 ModelStructure/InitialUnknowns (so `fmpy.validation.validate_fmu` refuses
@@ -20,10 +23,13 @@ import argparse
 import datetime
 import importlib
 import inspect
+import json
 import pkgutil
 import shutil
+import site
 import subprocess
 import sys
+import sysconfig
 import tempfile
 import time
 import uuid
@@ -53,6 +59,7 @@ require_bundle("{digest}", "{name}")
 from {module} import {name}  # noqa: E402,F401
 '''
 FIXED_DATE = (1980, 1, 1, 0, 0, 0)
+GENERATION_TOOL = "dualarm-fmi build.py: pythonfmu 0.7.0 Python API, FMI 2 binary of components/fmu/native"
 
 
 def fmu_classes():
@@ -67,8 +74,8 @@ def fmu_classes():
     return found
 
 
-def build_one(cls, dest):
-    """Build one FMU with pythonfmu from a generated entry script, then complete and repack it."""
+def build_one(cls, dest, binary):
+    """Build one FMU with pythonfmu from a generated entry script, then complete and repack it with `binary`."""
     from pythonfmu import FmuBuilder
     with tempfile.TemporaryDirectory(prefix="dualarm_build_") as tmp:
         script = Path(tmp) / f"{cls.__name__}.py"
@@ -78,17 +85,44 @@ def build_one(cls, dest):
         FmuBuilder.build_FMU(script, dest=raw, project_files=[ROOT / "components"], **getattr(cls, "OPTIONS", {}))
         sys.modules.pop(cls.__name__, None)
         target = Path(dest) / f"{cls.__name__}.fmu"
-        repack(raw, target, lambda xml: complete_model_description(xml, cls))
+        repack(raw, target, lambda xml: complete_model_description(xml, cls, GENERATION_TOOL), python_fmu_files(cls, binary))
     return target
+
+
+def python_fmu_files(cls, binary):
+    """What replaces pythonfmu's binaries and entry files: our binary and what it reads at fmi2Instantiate.
+
+    - binaries/linux64/<Name>.so: components/fmu/native compiled (`compile_native`);
+    - resources/fmu.json: the slave class, the digest of the bundled sources, the GUID (filled in by `repack`);
+    - resources/python.txt: for a host without Python, the Python that built the FMU: its shared library
+      (library=), home (home=, where its standard library is) and site folders (site=, added to sys.path).
+    """
+    manifest = {"name": cls.__name__, "class": f"{cls.__module__}:{cls.__name__}", "fmi": "2.0",
+                "digest": source_digest(ROOT / "components"), "guid": None}
+    return {f"binaries/linux64/{cls.__name__}.so": binary.read_bytes(),
+            "resources/fmu.json": manifest,
+            "resources/python.txt": "".join(f"{key}={value}\n" for key, value in build_python())}
+
+
+def build_python():
+    """(key, value) lines of resources/python.txt; no library for a static Python (then only Python hosts load the FMUs)."""
+    lines = []
+    if sysconfig.get_config_var("Py_ENABLE_SHARED"):
+        lines.append(("library", str(Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME"))))
+    lines.append(("home", sys.base_prefix))
+    lines.extend(("site", folder) for folder in site.getsitepackages())
+    return lines
 
 
 def ports_by_name(cls):
     return {port.name: port for _, _, ports in cls.PORTS for port in ports}
 
 
-def complete_model_description(xml_bytes, cls):
+def complete_model_description(xml_bytes, cls, generation_tool=None):
     """Add units, full-precision starts, unit definitions and the whole ModelStructure."""
     root = ET.fromstring(xml_bytes)
+    if generation_tool:
+        root.set("generationTool", generation_tool)
     ports = ports_by_name(cls)
     variables = root.find("ModelVariables").findall("ScalarVariable")
     index = {v.get("name"): i + 1 for i, v in enumerate(variables)}
@@ -144,17 +178,55 @@ def _unknown(parent, index, dependencies):
     ET.SubElement(parent, "Unknown", attrib)
 
 
-def repack(source, target, rewrite_description):
-    """Copy the archive in sorted order with fixed timestamps, rewriting modelDescription.xml."""
-    with zipfile.ZipFile(source) as src, zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as dst:
-        for name in sorted(src.namelist()):
-            data = src.read(name)
-            if name == "modelDescription.xml":
-                data = rewrite_description(data)
+# pythonfmu's own binaries and entry files: replaced by `python_fmu_files`, never shipped.
+PYTHONFMU_FILES = ("binaries/", "resources/slavemodule.txt")
+
+
+def repack(source, target, rewrite_description, replacements=None):
+    """Copy the archive in sorted order with fixed timestamps, rewriting modelDescription.xml.
+
+    With `replacements` (archive name -> bytes, str or the fmu.json dict), pythonfmu's binaries and
+    entry files are left out and the replacements written instead; fmu.json gets the GUID of the new
+    modelDescription.
+    """
+    files = {}
+    with zipfile.ZipFile(source) as src:
+        for name in src.namelist():
+            if replacements is not None and (name.startswith(PYTHONFMU_FILES) or _is_entry_script(src, name)):
+                continue
+            files[name] = src.read(name)
+    files["modelDescription.xml"] = rewrite_description(files["modelDescription.xml"])
+    for name, data in (replacements or {}).items():
+        if isinstance(data, dict):   # fmu.json
+            data = json.dumps(dict(data, guid=ET.fromstring(files["modelDescription.xml"]).get("guid")), indent=1)
+        files[name] = data.encode() if isinstance(data, str) else data
+    with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as dst:
+        for name in sorted(files):
             info = zipfile.ZipInfo(name, FIXED_DATE)
             info.compress_type = zipfile.ZIP_DEFLATED
             info.external_attr = 0o644 << 16
-            dst.writestr(info, data)
+            dst.writestr(info, files[name])
+
+
+def _is_entry_script(archive, name):
+    """pythonfmu's copy of the generated entry script: resources/<Name>.py (the builder needs it, hosts don't)."""
+    return name.startswith("resources/") and name.count("/") == 1 and name.endswith(".py")
+
+
+NATIVE = ROOT / "components" / "fmu" / "native"
+
+
+def compile_native(compiler, directory):
+    """Compile the project's FMI 2 binary once (every Python FMU ships the same library under its own name)."""
+    import fmpy
+    library = Path(directory) / "dualarm_fmi2.so"
+    command = [compiler, "-std=gnu99", "-O2", "-Wall", "-Wextra", "-Wno-unused-parameter", "-shared", "-fPIC",
+               "-fvisibility=hidden", "-I", str(Path(fmpy.__file__).parent / "c-code"), "-o", str(library),
+               str(NATIVE / "fmi2.c"), str(NATIVE / "python_bridge.c"), "-ldl", "-lpthread"]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0 or done.stderr.strip():
+        raise RuntimeError(f"compiling the FMI 2 layer failed: {' '.join(command)}\n{done.stderr}")
+    return library
 
 
 def c_compiler():
@@ -225,19 +297,27 @@ def main(argv=None):
     Path(args.dest).mkdir(parents=True, exist_ok=True)
     failed = False
     compiler = c_compiler()
-    for name in args.names or sorted(classes) + sorted(foreign):
-        started = time.perf_counter()
-        if name in foreign and compiler is None:
-            print(f"{name}: skipped, no C compiler (cc or gcc) on PATH")
-            continue
-        path = build_foreign(foreign[name], args.dest, compiler) if name in foreign else build_one(classes[name], args.dest)
-        problems = validate(path)
-        status = "ok" if not problems else f"{len(problems)} validation problem(s)"
-        print(f"{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}  {status}  "
-              f"({time.perf_counter() - started:.1f} s)")
-        for problem in problems:
-            print(f"    {problem}")
-        failed |= bool(problems)
+    names = args.names or sorted(classes) + sorted(foreign)
+    if compiler is None and any(name in classes for name in names):
+        print("error: building the Python FMUs needs a C compiler (cc or gcc on PATH) for their FMI 2 binary "
+              "(components/fmu/native); install one, e.g. 'apt install gcc'", file=sys.stderr)
+        return 2
+    with tempfile.TemporaryDirectory(prefix="dualarm_native_") as native_dir:
+        binary = compile_native(compiler, native_dir) if any(name in classes for name in names) else None
+        for name in names:
+            started = time.perf_counter()
+            if name in foreign and compiler is None:
+                print(f"{name}: skipped, no C compiler (cc or gcc) on PATH")
+                continue
+            path = build_foreign(foreign[name], args.dest, compiler) if name in foreign else \
+                build_one(classes[name], args.dest, binary)
+            problems = validate(path)
+            status = "ok" if not problems else f"{len(problems)} validation problem(s)"
+            print(f"{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}  {status}  "
+                  f"({time.perf_counter() - started:.1f} s)")
+            for problem in problems:
+                print(f"    {problem}")
+            failed |= bool(problems)
     return 1 if failed else 0
 
 

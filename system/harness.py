@@ -40,8 +40,7 @@ class FmuHarness:
         (inputs set and outputs read there are consistent at the start time) until `initialize()`.
 
         The FMU is instantiated through a `system.runtime.Session` (the process-wide one by default),
-        which works around pythonfmu 0.7.0's instantiation bug and never unloads a library that the
-        interpreter still holds objects of.
+        which keeps its extraction and library for the next harness of the same file.
         """
         self.path = str(path)
         self.session = session or default_session()

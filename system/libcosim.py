@@ -5,9 +5,9 @@
     times, values = series["plant.object.x"]
 
 libcosim runs in this process. Two things this module takes care of:
-- pythonfmu FMUs: every fmi2Instantiate of pythonfmu 0.7.0 consumes one reference to its
-  entry module's namespace (see `system.runtime.keep_entry_module`); libcosim's own
-  instantiations must be compensated like ours, or a second instance in the process crashes.
+- FMUs that still carry pythonfmu 0.7.0's own binary (not this project's, which need
+  nothing): every fmi2Instantiate consumes one reference to the entry module's namespace
+  (`system.pythonfmu_compat`), so libcosim's own instantiations of them are compensated.
 - libcosimpy 0.0.6 needs the step in integer nanoseconds (a float step of 0.01 s silently
   becomes 0), and its time-series query drops the last sample when step 0 is among the
   steps asked for: step 0 is queried alone, then steps 1..n.
@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from system.runtime import keep_entry_module, default_session
+from system import pythonfmu_compat
+from system.runtime import default_session
 
 NS = 1_000_000_000
 
@@ -30,13 +31,14 @@ def nanoseconds(step):
 
 
 def prepare_pythonfmu(fmu_path, instances=1):
-    """Compensate pythonfmu's namespace release for `instances` instantiations of `fmu_path` by libcosim."""
+    """Compensate `instances` instantiations by libcosim of an FMU on pythonfmu 0.7.0's binary (else nothing)."""
     with zipfile.ZipFile(fmu_path) as archive:
-        if "resources/slavemodule.txt" not in archive.namelist():
-            return
+        names = set(archive.namelist())
+    if "resources/slavemodule.txt" not in names or "resources/fmu.json" in names:
+        return
     directory = default_session().unpack(Path(fmu_path)).directory
     for _ in range(instances):
-        keep_entry_module(directory)
+        pythonfmu_compat.keep_entry_module(directory)
 
 
 def prepare_ssp(ssp_path):

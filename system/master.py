@@ -112,6 +112,7 @@ class Master:
         self._guarded(self._initial_propagation)
         for inst in self.instances:
             self._call(inst, "fmi2ExitInitializationMode", inst.slave.exitInitializationMode)
+            inst.initialized = True
         self._guarded(self._propagate, self.propagation)
         self.state = "initialized"
         self.recorder.record(0, self.time(0), self.wiring)
@@ -183,11 +184,15 @@ class Master:
         return FmuFault(inst.name, call, self.time(self.k), status, log, terminated)
 
     def terminate(self):
-        """fmi2Terminate every instance that FMI still allows to (not after error or fatal)."""
+        """fmi2Terminate every instance that FMI 2 allows to: initialized, and not after error or fatal.
+
+        An instance still in initialization mode (a fault there) is only freed: FMI 2 has no
+        fmi2Terminate from that state.
+        """
         if self.state not in ("initialized", "stepping", "failed"):
             return
         for inst in self.instances:
-            if inst.status < ERROR:
+            if inst.status < ERROR and inst.initialized:
                 try:
                     inst.slave.terminate()
                 except Exception:  # terminating is best effort once a run has failed

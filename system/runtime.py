@@ -5,14 +5,21 @@ once (keyed by path, mtime and size) and its model description read once; a
 freed instance returns its `FMU2Slave` (with the shared library still loaded)
 to a pool, so the next run only calls fmi2Instantiate. A campaign running many
 co-simulations in one worker process keeps one `Session`.
+
+Logging: fmpy's native logger proxy keeps one callback for the whole process,
+so every instance's messages go through one `_route` function, which hands each
+to the `InstanceLog` its componentEnvironment names.
+
+This project's FMUs need no help from the host. FMUs that still carry
+pythonfmu 0.7.0's binary get the compensations of `system.pythonfmu_compat`.
 """
 import atexit
 import ctypes
-import importlib
+import itertools
 import logging
 import shutil
-import sys
 import tempfile
+import weakref
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -21,6 +28,8 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy import calloc, free
 from fmpy.logging import addLoggerProxy
+
+from system import pythonfmu_compat
 
 LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 LEVELS = (logging.INFO, logging.WARNING, logging.WARNING, logging.ERROR, logging.CRITICAL, logging.INFO)
@@ -38,29 +47,50 @@ class Unpacked:
 
 
 class InstanceLog:
-    """The FMI logger callback of one instance: forwards to `logging`, keeps recent lines.
+    """The log of one instance: forwards to `logging` as `system.fmu.<instance>`, keeps recent lines.
 
-    The logger is named `system.fmu.<instance>`. fmpy's native proxy
-    (`addLoggerProxy`) formats the printf-style message before it reaches us,
-    exactly as fmpy's own `printLogMessage` receives it.
+    Its callbacks carry a componentEnvironment of their own, by which `_route` finds it: fmpy's native
+    proxy (`addLoggerProxy`) formats the printf-style message and calls one Python callback per process.
     """
+
+    _ids = itertools.count(1)
+    _live = weakref.WeakValueDictionary()   # componentEnvironment -> InstanceLog
 
     def __init__(self, instance):
         self.instance = instance
         self.lines = []
         self.logger = logging.getLogger(f"system.fmu.{instance}")
+        self.environment = next(self._ids)
+        self._live[self.environment] = self
         self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = fmi2CallbackLoggerTYPE(self._receive)
+        self.callbacks.logger = _ROUTE
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        self.callbacks.componentEnvironment = ctypes.c_void_p(self.environment)
         addLoggerProxy(ctypes.byref(self.callbacks))
 
-    def _receive(self, component, instance_name, status, category, message):
+    def receive(self, status, message):
         label = LABELS[status] if 0 <= status < len(LABELS) else str(status)
-        text = f"[{label}] {message.decode('utf-8', 'replace')}"
+        text = f"[{label}] {message}"
         self.lines.append(text)
         del self.lines[:-LOG_KEEP]
         self.logger.log(LEVELS[status] if 0 <= status < len(LEVELS) else logging.ERROR, text)
+
+
+def _route(environment, instance_name, status, category, message):
+    """The one logger callback of the process: the message goes to the InstanceLog that the FMU names."""
+    text = message.decode("utf-8", "replace")
+    log = InstanceLog._live.get(environment or 0)
+    if log is None:   # an FMU that does not pass componentEnvironment back: fall back to its instance name
+        name = (instance_name or b"").decode("utf-8", "replace")
+        log = next((entry for entry in InstanceLog._live.values() if entry.instance == name), None)
+    if log is not None:
+        log.receive(status, text)
+    else:
+        logging.getLogger("system.fmu").warning("[%s] %s", LABELS[status] if 0 <= status < 6 else status, text)
+
+
+_ROUTE = fmi2CallbackLoggerTYPE(_route)   # kept for the life of the process: FMUs may call it at any time
 
 
 class Session:
@@ -102,21 +132,22 @@ class Session:
             guid=md.guid, unzipDirectory=unpacked.directory,
             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance)
         slave.instanceName = instance
-        keep_entry_module(unpacked.directory)
-        _guard_library_teardown(slave)
+        slave.unfixed = pythonfmu_compat.is_unfixed(unpacked.directory)
+        if slave.unfixed:
+            pythonfmu_compat.prepare(slave, unpacked.directory, str(unpacked.path))
         log = InstanceLog(instance)
         slave.instantiate(callbacks=log.callbacks, loggingOn=True)
+        slave.log = log   # the callbacks must live as long as the instance
         slave.unpacked = unpacked
         return slave, log
 
     def release(self, slave, fatal=False):
         """Free the instance but keep the library loaded for the next run.
 
-        After fmi2Fatal FMI 2 allows no further call on any instance of the
-        FMU, so a fatal instance is neither freed nor reused; it is kept (with
-        its logger callback, which the FMU may still call) until exit.
+        An instance of an FMU on pythonfmu 0.7.0's binary is not freed after fmi2Fatal (it would crash,
+        `system.pythonfmu_compat`): it is kept until exit, as FMI 2 allows.
         """
-        if fatal:
+        if fatal and slave.unfixed:
             self._abandoned.append(slave)
             return
         try:
@@ -128,9 +159,8 @@ class Session:
     def close(self):
         """Forget the pooled slaves and delete the extracted files.
 
-        The shared libraries are not unloaded: a pythonfmu FMU leaves objects
-        in the process's interpreter whose code lives in its library, and
-        unloading it makes the next garbage collection crash.
+        The shared libraries stay loaded: a Session never unloads one (pythonfmu 0.7.0's binary leaves
+        objects in the interpreter whose code lives in its library), and a loaded library costs nothing.
         """
         for unpacked in self._unpacked.values():
             unpacked.idle.clear()
@@ -142,59 +172,6 @@ class Session:
 
     def __exit__(self, *exc):
         self.close()
-
-
-def keep_entry_module(directory):
-    """Work around pythonfmu 0.7.0 over-releasing its entry module's namespace.
-
-    Its export library's `findClass`, run by every fmi2Instantiate, calls
-    Py_DECREF on the borrowed result of PyModule_GetDict. Without a
-    compensating reference the second instantiation of a pythonfmu FMU in a
-    process fails or crashes (measured on fmus/DualArmPlant.fmu: the namespace
-    refcount is 1 after the first fmi2Instantiate). So: import the entry
-    module the way pythonfmu does (resources appended to sys.path) and add one
-    raw reference before each instantiation, which that call consumes. Not a
-    Python-level reference: releasing it at exit would free the namespace
-    under the module. FMUs without resources/slavemodule.txt are untouched.
-    """
-    marker = Path(directory) / "resources" / "slavemodule.txt"
-    if not marker.is_file():
-        return
-    name = marker.read_text().strip()
-    if name not in sys.modules:
-        resources = str(marker.parent)
-        sys.path.append(resources)
-        try:
-            importlib.import_module(name)
-        finally:
-            sys.path.remove(resources)
-    ctypes.pythonapi.Py_IncRef(ctypes.py_object(sys.modules[name].__dict__))
-
-
-_guarded_libraries = set()
-
-
-def _guard_library_teardown(slave):
-    """Work around pythonfmu 0.7.0's use-after-free when the process exits with its library loaded.
-
-    Its library keeps a static `std::shared_ptr<PyState>` and also resets it
-    from a `__attribute__((destructor))` function, which runs after the C++
-    static destructors have freed the PyState: valgrind shows an invalid read
-    in `finalizePythonInterpreter` of a block freed by the exit handlers, and
-    the heap corruption it causes aborts the process at exit ("corrupted
-    double-linked list", seen in about 1 run in 15, and every time for some
-    heap layouts). Calling the library's exported `finalizePythonInterpreter`
-    from a Python atexit handler, while everything is alive, empties the
-    shared pointer first, so both later resets are no-ops. It only drops the
-    global reference: live instances keep theirs.
-    """
-    library = getattr(slave, "dll", None)
-    teardown = getattr(library, "finalizePythonInterpreter", None) if library is not None else None
-    if teardown is None or id(library) in _guarded_libraries:
-        return
-    _guarded_libraries.add(id(library))
-    teardown.restype = None
-    atexit.register(teardown)
 
 
 _default = None

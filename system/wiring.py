@@ -42,6 +42,7 @@ class Instance:
     init_ft: list = field(default_factory=list)
     init_other: list = field(default_factory=list)
     status: int = 0
+    initialized: bool = False   # left initialization mode: fmi2Terminate is allowed from here on
 
     @property
     def component(self):

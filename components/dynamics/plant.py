@@ -8,6 +8,8 @@ integrator restarts at every communication point because the inputs jump
 there; the step size it last proposed is kept as part of the state, so that a
 restored state continues bit for bit.
 """
+import weakref
+
 import numpy as np
 import pinocchio as pin
 from scipy.integrate import ode
@@ -24,6 +26,18 @@ MAX_INTERNAL_STEPS = 100_000   # per communication step; more means the ODE is t
 ACTUATION = tuple(p.name for p in plant_inputs() if p.kind == "Real")
 
 
+class _WeakRhs:
+    """The plant's right-hand side for scipy's `ode`, holding the plant weakly (see `DualArmPlantModel._solver`)."""
+
+    __slots__ = ("plant",)
+
+    def __init__(self, plant):
+        self.plant = weakref.ref(plant)
+
+    def __call__(self, t, x):
+        return self.plant()._rhs(t, x)
+
+
 class DualArmPlantModel:
     """Rigid-body dynamics of the robot and its object on Pinocchio; implements the block protocol."""
 
@@ -33,6 +47,7 @@ class DualArmPlantModel:
         self.data = self.model.createData()
         self.nv = self.model.nv
         self.closure = None
+        self._solvers = {}   # communication step -> scipy ode (see _solver)
         self._torque_names = tuple(tuple(f"arm{a}.tau{k}" for k in range(1, self.layout.n_links + 1)) for a in ARMS)
         self.x = np.concatenate(self._initial_state())
 
@@ -133,29 +148,40 @@ class DualArmPlantModel:
         return pin.aba(self.model, self.data, q, v, tau)
 
     def _integrate(self, signals, t, dt):
-        nv = self.nv
-        tau = self.generalized_forces(signals)
-        fx, fy = signals["base.fx"], signals["base.fy"]
-        rotating = fx != 0.0 or fy != 0.0
-
-        def rhs(_t, x):
-            if rotating:   # the body-frame base force turns with the base within the step
-                c, s = np.cos(x[2]), np.sin(x[2])
-                tau[0], tau[1] = c * fx - s * fy, s * fx + c * fy
-            return np.concatenate((x[nv:], self.acceleration(x[:nv], x[nv:], tau)))
-
-        cfg = self.params.integrator
-        # First try the whole communication step: the code's own estimate starts tiny when the state is at
-        # rest (86 evaluations instead of 13 for a resting robot), and a rejected try costs one step.
-        solver = ode(rhs).set_integrator(cfg.method.lower(), rtol=cfg.rtol, atol=cfg.atol, nsteps=MAX_INTERNAL_STEPS,
-                                         first_step=dt)
+        self._held = (self.generalized_forces(signals), signals["base.fx"], signals["base.fy"])
+        solver = self._solver(dt)
         solver.set_initial_value(self.x, t)
         x = solver.integrate(t + dt)
         if not solver.successful():
+            cfg = self.params.integrator
             raise IntegrationError(f"{cfg.method} failed between t = {t:.9g} s and {t + dt:.9g} s "
                                    f"(return code {solver.get_return_code()}); reduce the communication step "
                                    f"or loosen integrator.rtol / integrator.atol")
         return x
+
+    def _rhs(self, _t, x):
+        """The ODE x' = (v, a(q, v, tau)) with the inputs held over the step (`_held`)."""
+        tau, fx, fy = self._held
+        if fx != 0.0 or fy != 0.0:   # the body-frame base force turns with the base within the step
+            c, s = np.cos(x[2]), np.sin(x[2])
+            tau[0], tau[1] = c * fx - s * fy, s * fx + c * fy
+        nv = self.nv
+        return np.concatenate((x[nv:], self.acceleration(x[:nv], x[nv:], tau)))
+
+    def _solver(self, dt):
+        """One scipy `ode` per communication step size, made once and reused.
+
+        Reused, and given the plant only weakly (`_WeakRhs`), because scipy 1.17's `ode` never releases
+        some references it takes at each integration (64 bytes per integrate, measured): a strong
+        reference to the plant there kept every plant ever built alive (355 kB each, measured).
+        The first try is the whole communication step: the code's own estimate starts tiny when the
+        state is at rest (86 evaluations instead of 13 for a resting robot), and a rejected try costs one step.
+        """
+        if dt not in self._solvers:
+            cfg = self.params.integrator
+            self._solvers[dt] = ode(_WeakRhs(self)).set_integrator(cfg.method.lower(), rtol=cfg.rtol, atol=cfg.atol,
+                                                              nsteps=MAX_INTERNAL_STEPS, first_step=dt)
+        return self._solvers[dt]
 
     # ------------------------------------------------------------------ block protocol
     def step(self, signals, t, dt):

@@ -43,3 +43,22 @@ def require_bundle(expected, fmu_name):
             f"FMU {fmu_name} was built from components {expected[:12]}, but this process already imported "
             f"components {found[:12]} from {loaded_dir}: FMUs from different builds cannot share one Python "
             f"process. Rebuild them all from one source tree (python build.py).")
+
+
+def adopt(bundle_dir):
+    """Let the imported `components` also find modules in this FMU's copy, `bundle_dir`.
+
+    The first FMU loaded into a process provides `components`; a host may delete its extraction folder
+    afterwards (fmpy.simulate_fmu does), and a module not imported yet (another FMU's model) could then no
+    longer be found. Each imported package of `components` therefore searches every FMU's copy too: after
+    `require_bundle`, they are the same code.
+    """
+    import sys
+    root = Path(bundle_dir)
+    for name, module in list(sys.modules.items()):
+        path = getattr(module, "__path__", None)
+        if name.split(".")[0] != "components" or path is None:
+            continue
+        folder = root.joinpath(*name.split(".")[1:])
+        if folder.is_dir() and str(folder) not in path:
+            path.append(str(folder))

@@ -15,20 +15,11 @@ A block (model code) has this protocol, and knows nothing of FMI:
 - ``block.get_state() -> dict`` and ``block.set_state(dict)``: the whole internal
   state as JSON-serialisable data (FMU get/set/serialize state).
 
-Error mapping (pythonfmu 0.7.0 gives an adapter exactly two non-OK statuses):
-
-- in ``do_step`` a `ModelError` is logged at error level, then the step returns
-  False: the caller sees **fmi2Discard**, pythonfmu sets fmi2Terminated and
-  lastSuccessfulTime to the start of the step. This is what the issues call
-  "fmi2Error": a non-OK status with a log message naming the culprit.
-- a parameter refused at initialization is logged at error level, then raised:
-  the caller sees **fmi2Fatal** from fmi2ExitInitializationMode (or from the
-  fmi2GetXXX that first evaluates the block in initialization mode). pythonfmu
-  has no other way to fail that call; the instance can still be terminated
-  and freed, and the host process carries on.
+Errors: the adapter raises what the model raises (`components.errors.ModelError`
+subclasses, each naming its culprit); `components.fmu.host`, the Python half of the
+FMU's binary, turns each into an FMI status and a log message, in one table.
 """
 from pythonfmu import Boolean, Fmi2Causality as Causality, Fmi2Slave, Fmi2Variability as Variability, Integer, Real, String
-from pythonfmu.enums import Fmi2Status
 
 from components import errors
 
@@ -78,8 +69,8 @@ class BlockSlave(Fmi2Slave):
     def _write(self, name, value, causality):
         if causality == Causality.parameter:
             if self._initialized:   # fixed parameters: FMI 2 allows setting them only before initialization ends
-                self._fail(errors.ConfigurationError(
-                    f"{name} is a fixed parameter and cannot be set after initialization (got {value!r})"))
+                raise errors.ConfigurationError(
+                    f"{name} is a fixed parameter and cannot be set after initialization (got {value!r})")
             self._rebuild = True
         self.signals[name] = value
         if causality == Causality.parameter or self.FEEDTHROUGH or not self._initialized:
@@ -95,23 +86,12 @@ class BlockSlave(Fmi2Slave):
         """Recompute outputs at the current state and inputs (initialization, feedthrough)."""
         if self._rebuild:
             self._build()
-        try:
-            self.signals.update(self.block.outputs(self.signals))
-        except errors.ModelError as err:
-            self._fail(err)
+        self.signals.update(self.block.outputs(self.signals))
         self._stale = False
 
     def _build(self):
-        try:
-            self.block = self.BLOCK.from_parameters(self.signals)
-        except errors.ModelError as err:
-            self._fail(err)
+        self.block = self.BLOCK.from_parameters(self.signals)
         self._rebuild = False
-
-    def _fail(self, err):
-        """Log, then raise: pythonfmu reports fmi2Fatal for this call (see module docstring)."""
-        self.log(f"{type(err).__name__}: {err}", Fmi2Status.error)
-        raise err
 
     # ------------------------------------------------------------------ FMI calls
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
@@ -123,11 +103,7 @@ class BlockSlave(Fmi2Slave):
         self._initialized = True
 
     def do_step(self, current_time, step_size):
-        try:
-            self.signals.update(self.block.step(self.signals, current_time, step_size))
-        except errors.ModelError as err:  # expected fault: log it, then fmi2Discard (pythonfmu) and terminate
-            self.log(f"{type(err).__name__} at t = {current_time:.9g} s: {err}", Fmi2Status.error)
-            return False
+        self.signals.update(self.block.step(self.signals, current_time, step_size))
         self._stale = False
         return True
 

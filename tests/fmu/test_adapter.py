@@ -9,7 +9,7 @@ def test_a_fixed_parameter_cannot_be_set_after_initialization(built_fmu, open_fm
     plant.step(0.01)
     with pytest.raises(FmuCallError) as err:
         plant.set({"base.mass": 50.0})
-    assert err.value.status == "fatal"   # pythonfmu's only way to fail fmi2SetReal (README, "Errors and FMI status")
+    assert err.value.status == "error"   # README, "Errors and FMI status"
     assert any("ConfigurationError" in m and "base.mass" in m and "after initialization" in m for _, m in err.value.log)
 
 

@@ -150,7 +150,7 @@ def test_singular_configuration_is_a_discard_with_time_and_condition_number(open
 def test_bad_parameter_is_refused_by_name(open_fmu, fmus, name, value, message):
     with pytest.raises(FmuCallError) as failure:
         open_fmu(fmus["CoordinatedController"], parameters={name: value})
-    assert failure.value.status in ("error", "fatal")
+    assert failure.value.status == "error"
     assert any(f"ConfigurationError: {message}" in m for _, m in failure.value.log)
 
 

@@ -59,17 +59,17 @@ def test_heading_alignment_through_the_fmus(fmus, open_fmu):
     assert max(np.max(np.abs(col[k] - v)) for k, v in Q0.items()) < 5e-4
 
 
-def test_bad_gain_is_fatal_and_named(fmus, open_fmu):
+def test_bad_gain_is_an_error_and_named(fmus, open_fmu):
     with pytest.raises(FmuCallError) as err:
         open_fmu(fmus["controller"], parameters={"gain.translation.kr": 0.0})
-    assert err.value.status == "fatal"
+    assert err.value.status == "error"
     assert any("ConfigurationError" in m and "gain.translation.kr" in m for _, m in err.value.log)
 
 
-def test_non_finite_state_is_a_discard_naming_the_input(fmus, open_fmu):
+def test_non_finite_state_is_an_error_naming_the_input(fmus, open_fmu):
     ctrl = open_fmu(fmus["controller"])
     ctrl.set({"maneuver": 1, "base.omega": float("nan")})
     with pytest.raises(FmuCallError) as err:
         ctrl.step(0.01)
-    assert err.value.status == "discard"
+    assert err.value.status == "error"
     assert any("InputError" in m and "base.omega" in m for _, m in err.value.log)

@@ -8,6 +8,7 @@ from fmpy.validation import validate_fmu
 
 
 VOLATILE = re.compile(rb'\s(guid|generationDateAndTime)="[^"]*"')
+MANIFEST_GUID = re.compile(rb'"guid": "[^"]*"')   # resources/fmu.json repeats the GUID for the binary's check
 
 
 @pytest.fixture(scope="module")
@@ -37,6 +38,8 @@ def test_two_builds_differ_only_in_guid_and_generation_date(two_builds):
                 if member == "modelDescription.xml":
                     assert x != y, f"{name}: the GUID should be fresh in every build"
                     x, y = VOLATILE.sub(b"", x), VOLATILE.sub(b"", y)
+                if member == "resources/fmu.json":
+                    x, y = MANIFEST_GUID.sub(b"", x), MANIFEST_GUID.sub(b"", y)
                 assert x == y, f"{name}: {member} differs between two builds"
 
 

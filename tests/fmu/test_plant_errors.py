@@ -1,10 +1,9 @@
 """Bad input through the built FMU: one test per named error, the culprit named in the FMU's log.
 
-A non-finite input makes fmi2DoStep return fmi2Discard (pythonfmu's only
-non-fatal failure, see components/fmu/ports.py) with an `InputError` naming the
-variable; a bad parameter or an inconsistent grasped start makes
-fmi2ExitInitializationMode fail (fmi2Fatal) with a `ConfigurationError` or an
-`InconsistentStateError` naming the parameter. Each test then opens a fresh
+A non-finite input makes fmi2DoStep return fmi2Error with an `InputError`
+naming the variable; a bad parameter or an inconsistent grasped start makes
+fmi2ExitInitializationMode return fmi2Error with a `ConfigurationError` or an
+`InconsistentStateError` naming the parameter (components/fmu/host.py). Each test then opens a fresh
 instance and steps it: the host process (this test) survives.
 """
 import math
@@ -26,12 +25,12 @@ def assert_fresh_instance_works(open_plant):
 
 @pytest.mark.parametrize("name", ["arm1.tau2", "arm2.tau3", "base.fx", "base.tau"])
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
-def test_non_finite_input_is_discarded_with_input_error(open_plant, name, value):
+def test_non_finite_input_is_an_error_naming_it(open_plant, name, value):
     plant = open_plant()
     plant.step(0.01)
     with pytest.raises(FmuCallError) as caught:
         plant.step(0.01, {name: value})
-    assert caught.value.status == "discard"
+    assert caught.value.status == "error"
     log = messages(caught.value)
     assert "InputError" in log and name in log, log
     assert_fresh_instance_works(open_plant)
@@ -47,7 +46,7 @@ def test_bad_parameter_is_refused_at_initialization_with_configuration_error(ope
     plant = open_plant({name: value}, initialize=False)
     with pytest.raises(FmuCallError) as caught:
         plant.initialize()
-    assert caught.value.call == "fmi2ExitInitializationMode" and caught.value.status in ("error", "fatal")
+    assert caught.value.call == "fmi2ExitInitializationMode" and caught.value.status == "error"
     log = messages(caught.value)
     assert "ConfigurationError" in log and name in log, log
     assert_fresh_instance_works(open_plant)
@@ -58,7 +57,7 @@ def test_inconsistent_grasped_start_is_refused_with_inconsistent_state_error(ope
     plant = open_plant({"grasped0": True, "solve_ik0": False, "object.x0": 1.7}, initialize=False)
     with pytest.raises(FmuCallError) as caught:
         plant.initialize()
-    assert caught.value.call == "fmi2ExitInitializationMode" and caught.value.status in ("error", "fatal")
+    assert caught.value.call == "fmi2ExitInitializationMode" and caught.value.status == "error"
     log = messages(caught.value)
     assert "InconsistentStateError" in log and "grasped0" in log, log
     assert_fresh_instance_works(open_plant)

@@ -33,18 +33,18 @@ def test_unreachable_goal_aborts_with_a_warning_naming_the_reason(supervisor_fmu
     assert any(level == "warning" and "aborted" in m and "out of reach" in m for level, m in sup.log)
 
 
-def test_bad_setting_is_fatal_and_named(supervisor_fmu, open_fmu):
+def test_bad_setting_is_an_error_and_named(supervisor_fmu, open_fmu):
     with pytest.raises(FmuCallError) as err:
         open_fmu(supervisor_fmu, parameters={"tol.position": 0.0})
-    assert err.value.status == "fatal"
+    assert err.value.status == "error"
     assert any("ConfigurationError" in m and "tol.position" in m for _, m in err.value.log)
 
 
-def test_non_finite_vision_is_a_discard_naming_the_input(supervisor_fmu, open_fmu):
+def test_non_finite_vision_is_an_error_naming_the_input(supervisor_fmu, open_fmu):
     sup = open_fmu(supervisor_fmu)
     with pytest.raises(FmuCallError) as err:
         sup.step(0.01, dict(AT_REST, **{"object.theta": float("nan")}))
-    assert err.value.status == "discard"
+    assert err.value.status == "error"
     assert any("InputError" in m and "object.theta" in m for _, m in err.value.log)
 
 

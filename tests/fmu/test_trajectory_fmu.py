@@ -49,5 +49,5 @@ def test_start_time_and_parameters(open_fmu, trajectory_fmu):
 def test_bad_parameter_is_refused_by_name(open_fmu, trajectory_fmu):
     with pytest.raises(FmuCallError) as failure:
         open_fmu(trajectory_fmu, parameters={"x.frequency": -1.0})
-    assert failure.value.status in ("error", "fatal")
+    assert failure.value.status == "error"
     assert any("ConfigurationError: x.frequency must be >= 0, got -1.0" in message for _, message in failure.value.log)

@@ -1,0 +1,103 @@
+"""Our FMUs in a stranger's host: plain fmpy, none of our code in the process (issue 10).
+
+Each check runs `stranger.py` in its own subprocess, so that a crash fails that check and not the
+suite. The parent (this test process) only builds the FMUs and prepares inputs; the subprocess
+imports fmpy and numpy, and asserts at the end that no module of `system` or `components` was
+loaded except the FMU's own bundled copy.
+"""
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+STRANGER = Path(__file__).with_name("stranger.py")
+CRASH = re.compile(r"corrupted|Segmentation|Aborted|double free|core dumped")
+RUNS = 200
+
+# Per FMU: a parameter cycled from run to run, an input driven in the paired runs, a refused parameter.
+SPECS = {
+    "DualArmPlant": {"parameter": "base.mass", "values": [100.0, 101.0, 102.5, 99.0], "input": "arm1.tau1",
+                     "bad": {"base.mass": -5.0}},
+    "CoordinatedController": {"parameter": "gain.kp", "values": [100.0, 90.0, 110.0, 95.0], "input": "xd.vx",
+                              "bad": {"gain.kp": -1.0}},
+    "ManeuverController": {"parameter": "gain.rest.kr", "values": [1.0, 1.1, 0.9, 1.2], "input": "base.omega",
+                           "bad": {"gain.translation.kr": 0.0}},
+    "PhaseSupervisor": {"parameter": "tol.position", "values": [1e-3, 2e-3, 1.5e-3, 3e-3], "input": "object.x",
+                        "bad": {"tol.position": 0.0}},
+    "ObjectTrajectory": {"parameter": "x.amplitude", "values": [0.2, 0.21, 0.19, 0.25],
+                         "bad": {"x.frequency": -1.0}},
+    "ObjectTrajectoryC": {"parameter": "x.amplitude", "values": [0.2, 0.21, 0.19, 0.25]},
+}
+PYTHON_FMUS = [name for name in SPECS if name != "ObjectTrajectoryC"]
+
+
+@pytest.fixture(scope="module")
+def grasped_state(built_fmu):
+    """The plant's outputs at Zhao's grasped start: consistent inputs for the coordinated controller."""
+    from fmpy import read_model_description
+    from system.harness import FmuHarness
+    controller = read_model_description(str(built_fmu("CoordinatedController")))
+    inputs = [v.name for v in controller.modelVariables if v.causality == "input"]
+    with FmuHarness(built_fmu("DualArmPlant")) as plant:
+        return {name: plant.get(name) for name in inputs if name in plant.variables and not name.startswith("xd.")}
+
+
+@pytest.fixture(scope="module")
+def spec(built_fmu, grasped_state):
+    def get(name):
+        if not built_fmu(name).exists():
+            pytest.skip(f"{name} is not built here (no C compiler)")
+        found = dict(SPECS[name])
+        if name == "CoordinatedController":
+            found["start"] = dict(grasped_state, **{"xd.x": 1.5, "xd.y": 1.0})
+        return found
+    return get
+
+
+def stranger(*args, timeout=900):
+    """Run stranger.py; return its JSON report after checking exit status and stderr."""
+    done = subprocess.run([sys.executable, str(STRANGER), *map(str, args)], capture_output=True, text=True,
+                          timeout=timeout)
+    assert done.returncode == 0, f"exit status {done.returncode}\nstderr:\n{done.stderr[-3000:]}"
+    assert not CRASH.search(done.stderr), done.stderr[-3000:]
+    report = json.loads(done.stdout.strip().splitlines()[-1])
+    assert report.pop("project_modules") == [], "the stranger's process imported project code"
+    return report
+
+
+@pytest.mark.parametrize("name", list(SPECS))
+def test_simulate_fmu_200_times_in_one_process(built_fmu, spec, name):
+    """200 simulate_fmu calls, parameters cycled: each equals a fresh process's run; no leak; clean exit."""
+    path, found = built_fmu(name), spec(name)
+    report = stranger("repeat", path, RUNS, json.dumps(found))
+    fresh = {index: stranger("once", path, json.dumps(found), index)["digest"] for index in range(len(found["values"]))}
+    mismatched = [i for i, d in enumerate(report["digests"]) if d != fresh[i % len(found["values"])]]
+    assert not mismatched, f"runs {mismatched[:10]} differ from a fresh process's run"
+    growth = report["rss_mb"][str(RUNS)] - report["rss_mb"]["20"]
+    assert growth < 20.0, f"resident memory grew {growth:.1f} MB from run 20 to run {RUNS}"
+
+
+@pytest.mark.parametrize("name", list(SPECS))
+def test_two_instances_alive_at_once_equal_each_alone(built_fmu, spec, name):
+    report = stranger("pair", built_fmu(name), json.dumps(spec(name)))
+    assert report["together"] == report["alone"]
+    assert report["alone"][0] != report["alone"][1] or "input" not in spec(name), "the two runs should differ"
+
+
+@pytest.mark.parametrize("name", list(SPECS))
+def test_reset_then_a_second_run_repeats_the_first(built_fmu, spec, name):
+    first, second = stranger("reset", built_fmu(name), json.dumps(spec(name)))["runs"]
+    assert first == second
+
+
+@pytest.mark.parametrize("name", PYTHON_FMUS)
+def test_refused_parameter_then_terminate_free_and_a_new_instance(built_fmu, spec, name):
+    found = spec(name)
+    report = stranger("bad", built_fmu(name), json.dumps(found))
+    assert report["initialize"] == 3, "a refused parameter is fmi2Error from fmi2ExitInitializationMode"
+    assert report["terminate"] == 0
+    good = stranger("pair", built_fmu(name), json.dumps(found))["alone"][0]
+    assert report["after"] == good
