@@ -27,9 +27,9 @@ no error of one instance here corrupts another.
 import _thread
 import importlib
 import json
-import struct
 import sys
 import traceback
+from array import array
 from pathlib import Path
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
@@ -138,7 +138,8 @@ class Instance:
         self.messages.append((status, f"logStatus{LABELS[status]}", text))
 
     def _status(self, status):
-        self._collect()
+        if getattr(self.slave, "log_queue", None):
+            self._collect()
         return status | HAS_MESSAGES if self.messages else status
 
     def _result(self, status, value=None):
@@ -255,6 +256,7 @@ class Instance:
         return self._result(OK, known[kind, kind_type])
 
     # ------------------------------------------------------------------ values
+    # The hot path of every master: one call, no closure, the values copied in and out in one go.
     def get_real(self, references, values):
         return self._get("fmi2GetReal", self.slave.get_real, references, values, "d")
 
@@ -282,23 +284,28 @@ class Instance:
                          [s.decode("utf-8") for s in strings])
 
     def get_string(self, references):
-        found = []
-
-        def action():
-            found.extend(s.encode("utf-8") for s in self.slave.get_string(references.cast("I").tolist()))
-        status = self._run("fmi2GetString", action)
-        return status, tuple(found)
+        try:
+            found = tuple(s.encode("utf-8") for s in self.slave.get_string(references.cast("I").tolist()))
+        except BaseException as exc:  # noqa: B902 - nothing may cross into the binary
+            return self._status(self._failed(exc, "fmi2GetString")), ()
+        return self._status(OK), found
 
     def _get(self, function, getter, references, out, code):
-        def action():
+        try:
             found = getter(references.cast("I").tolist())
-            struct.pack_into(f"={len(found)}{code}", out, 0, *found)
-        return self._run(function, action)
+            out.cast(code)[:] = array(code, found)
+        except BaseException as exc:  # noqa: B902
+            return self._status(self._failed(exc, function))
+        return self._status(OK)
 
     def _set(self, function, setter, references, values):
         if self.state not in ALLOWED["fmi2Set"]:
             return self._status(self._refuse(function))
-        return self._run(function, lambda: setter(references.cast("I").tolist(), values))
+        try:
+            setter(references.cast("I").tolist(), values)
+        except BaseException as exc:  # noqa: B902
+            return self._status(self._failed(exc, function))
+        return self._status(OK)
 
     # ------------------------------------------------------------------ FMU state
     def get_state(self):

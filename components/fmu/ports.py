@@ -45,6 +45,8 @@ class BlockSlave(Fmi2Slave):
         self._stale = True          # outputs must be recomputed before they are read
         self._rebuild = True        # a parameter changed: the block must be built again
         self._initialized = False
+        self._real_names = {}       # value reference -> name, Real variables (the fast get_real)
+        self._output_names = set()
         self._declare_ports()
 
     # ------------------------------------------------------------------ registration
@@ -62,9 +64,25 @@ class BlockSlave(Fmi2Slave):
                 var_variability = variability
                 if var_variability is None and port.kind != "Real":
                     var_variability = Variability.discrete
-                self.register_variable(_VARIABLE[port.kind](
+                variable = _VARIABLE[port.kind](
                     port.name, causality=causality, variability=var_variability, description=port.description,
-                    getter=getter, setter=setter), nested=False)
+                    getter=getter, setter=setter)
+                self.register_variable(variable, nested=False)
+                if port.kind == "Real":
+                    self._real_names[variable.value_reference] = port.name
+                if causality == Causality.output:
+                    self._output_names.add(port.name)
+
+    def get_real(self, vrs):
+        """pythonfmu's get_real without a getter call and a type check per value (a master's hot path)."""
+        try:
+            names = [self._real_names[vr] for vr in vrs]
+        except KeyError as missing:
+            raise TypeError(f"valueReference {missing} is not a Real variable of {type(self).__name__}") from None
+        if self._stale and not self._output_names.isdisjoint(names):
+            self._refresh()
+        signals = self.signals
+        return [signals[name] for name in names]
 
     def _write(self, name, value, causality):
         if causality == Causality.parameter:

@@ -264,14 +264,29 @@ int bridge_instantiate(bridge_instance *instance, const char *resources_dir, con
     return instance->host ? 0 : -1;
 }
 
+/* host.<method>, from the instance's cache (borrowed), or looked up and cached. */
+static PyObject *bound_method(bridge_instance *instance, const char *method) {
+    for (int i = 0; i < BRIDGE_METHODS; i++) {
+        if (instance->method_names[i] == method) return instance->methods[i];
+        if (!instance->method_names[i]) {
+            PyObject *found = py.PyObject_GetAttrString(instance->host, method);
+            if (found) {
+                instance->method_names[i] = method;
+                instance->methods[i] = found;
+            }
+            return found;
+        }
+    }
+    return NULL;   /* more methods than slots: a programming error, reported as an internal error */
+}
+
 int bridge_vcall(bridge_instance *instance, PyObject **value, const char *method, const char *format,
                  va_list list) {
     if (value) *value = NULL;
     if (!instance->host) return BRIDGE_FATAL;
     PyObject *args = format ? py.Py_VaBuildValue(format, list) : NULL;
-    PyObject *callable = py.PyObject_GetAttrString(instance->host, method);
+    PyObject *callable = bound_method(instance, method);
     PyObject *result = callable && (args || !format) ? py.PyObject_CallObject(callable, args) : NULL;
-    if (callable) py.Py_DecRef(callable);
     if (args) py.Py_DecRef(args);
     if (!result) {   /* only a broken interpreter gets here: host.py catches every exception */
         char what[256];
@@ -366,6 +381,10 @@ void bridge_release(PyObject *object) {
 }
 
 void bridge_free(bridge_instance *instance) {
+    for (int i = 0; i < BRIDGE_METHODS && instance->method_names[i]; i++) {
+        py.Py_DecRef(instance->methods[i]);
+        instance->method_names[i] = NULL;
+    }
     if (instance->host) py.Py_DecRef(instance->host);
     instance->host = NULL;
 }

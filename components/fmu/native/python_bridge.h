@@ -32,10 +32,15 @@ enum { BRIDGE_OK = 0, BRIDGE_WARNING = 1, BRIDGE_DISCARD = 2, BRIDGE_ERROR = 3, 
 /* Where the bridge sends an instance's log messages (the FMI version's logger callback, wrapped). */
 typedef void (*bridge_log_fn)(void *context, int status, const char *category, const char *message);
 
+#define BRIDGE_METHODS 24
+
 typedef struct {
     PyObject *host;            /* host.Instance, owned; NULL once freed */
     bridge_log_fn log;
     void *log_context;
+    /* Bound methods of `host`, looked up once: keyed by the address of the name (a string literal). */
+    const char *method_names[BRIDGE_METHODS];
+    PyObject *methods[BRIDGE_METHODS];
 } bridge_instance;
 
 /* Find or start Python. NULL on success, else a message saying what is missing (static storage). */
