@@ -10,10 +10,7 @@
 first time a name is asked for, and returns the path of ``NAME.fmu``.
 
 `open_fmu(path, **kwargs)` opens a `system.harness.FmuHarness` and closes it
-after the test. The harness instantiates through `system.runtime.Session`,
-which works around pythonfmu 0.7.0's second-instantiation bug and keeps
-instances that returned fmi2Fatal unfreed (FMI 2 allows no call after it;
-pythonfmu 0.7.0 double-releases its Python objects on fmi2FreeInstance).
+after the test (the harness instantiates through `system.runtime.Session`).
 An FMU built from other `components` sources than the ones this process imported
 is refused at instantiation with a message saying so (components/fmu/bundle.py).
 """
@@ -87,7 +84,7 @@ def open_fmu():
     """open_fmu(path, **FmuHarness kwargs) -> FmuHarness; every instance is closed after the test.
 
     If instantiation or initialization fails, `FmuCallError` propagates; the
-    instance is still closed after the test (the harness keeps a fatal one unfreed).
+    instance is still closed after the test.
     """
     opened = []
 
