@@ -317,6 +317,12 @@ int bridge_call(bridge_instance *instance, PyObject **value, const char *method,
 
 int bridge_is_none(PyObject *object) { return object == py.none; }
 
+PyObject *bridge_tuple_item(PyObject *tuple, size_t index) {
+    PyObject *item = tuple ? py.PyTuple_GetItem(tuple, (Py_ssize_t_)index) : NULL;
+    if (!item) py.PyErr_Clear();
+    return item;
+}
+
 long bridge_as_long(PyObject *object) {
     long result = object ? py.PyLong_AsLong(object) : -1;
     py.PyErr_Clear();

@@ -67,8 +67,9 @@ int bridge_call(bridge_instance *instance, PyObject **value, const char *method,
 int bridge_vcall(bridge_instance *instance, PyObject **value, const char *method, const char *format,
                  va_list list);
 
-/* Conversions of a returned value (a Python int, float or None). */
+/* Conversions of a returned value (a Python int, float or None; a tuple's item, borrowed). */
 int bridge_is_none(PyObject *object);
+PyObject *bridge_tuple_item(PyObject *tuple, size_t index);
 long bridge_as_long(PyObject *object);
 double bridge_as_double(PyObject *object);
 
