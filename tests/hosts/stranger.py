@@ -7,6 +7,7 @@ Run as a subprocess by tests/hosts/test_fmpy_host.py, so that a crash fails one 
     python stranger.py pair FMU SPEC              # two instances alive at once, stepped alternately
     python stranger.py reset FMU SPEC             # fmi2Reset, then a second run
     python stranger.py bad FMU SPEC               # a refused parameter, terminate, free, a new instance
+    python stranger.py state FMU SPEC             # FMU state saved, restored, serialized into another instance
 
 SPEC is JSON: {"parameter": name, "values": [...], "start": {name: value}, "input": name, "stop": t}.
 Each command prints one JSON line: result digests (sha256 of the result array's bytes), statuses,
@@ -21,6 +22,7 @@ import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 
 STEP = 0.01
 
@@ -57,40 +59,54 @@ def repeat(path, runs, spec):
 
 
 class Instance:
-    """One instance through fmpy's FMU2Slave, initialized with start values."""
+    """One instance through fmpy's FMU2Slave or FMU3Slave (by the FMU's version), initialized with start values."""
 
     def __init__(self, unzipdir, description, name, values, initialize=True):
         self.variables = {v.name: v for v in description.modelVariables}
-        self.fmu = FMU2Slave(guid=description.guid, unzipDirectory=unzipdir,
-                             modelIdentifier=description.coSimulation.modelIdentifier, instanceName=name)
+        self.fmi3 = description.fmiVersion.startswith("3")
+        kind = FMU3Slave if self.fmi3 else FMU2Slave
+        self.fmu = kind(guid=description.guid, unzipDirectory=unzipdir,
+                        modelIdentifier=description.coSimulation.modelIdentifier, instanceName=name)
         self.fmu.instantiate()
         self.values = values
         if initialize:
             self.initialize()
 
     def initialize(self):
-        self.fmu.setupExperiment(startTime=0.0)
-        self.set(self.values)
-        self.fmu.enterInitializationMode()
+        if self.fmi3:
+            self.set(self.values)
+            self.fmu.enterInitializationMode(startTime=0.0)
+        else:
+            self.fmu.setupExperiment(startTime=0.0)
+            self.set(self.values)
+            self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
         self.time = 0.0
 
     def set(self, values):
         for name, value in values.items():
             variable = self.variables[name]
-            setter = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger, "Boolean": self.fmu.setBoolean,
-                      "String": self.fmu.setString}[variable.type]
-            setter([variable.valueReference], [value])
+            setter = {"Real": "setReal", "Float64": "setFloat64", "Integer": "setInteger", "Int32": "setInt32",
+                      "Boolean": "setBoolean", "String": "setString"}[variable.type]
+            getattr(self.fmu, setter)([variable.valueReference], [value])
 
     def outputs(self):
-        refs = [v.valueReference for v in self.variables.values() if v.causality == "output" and v.type == "Real"]
-        return self.fmu.getReal(refs)
+        refs = [v.valueReference for v in self.variables.values()
+                if v.causality == "output" and v.type in ("Real", "Float64")]
+        return self.fmu.getFloat64(refs) if self.fmi3 else self.fmu.getReal(refs)
 
     def step(self, inputs):
         self.set(inputs)
         self.fmu.doStep(self.time, STEP)
         self.time += STEP
         return self.outputs()
+
+    def terminate_status(self):
+        """fmiXTerminate's status, through fmpy (which raises for anything worse than a warning)."""
+        return status_of(self.fmu.terminate)
+
+    def free(self):
+        (self.fmu.fmi3FreeInstance if self.fmi3 else self.fmu.fmi2FreeInstance)(self.fmu.component)
 
 
 def input_sequence(spec, offset):
@@ -111,7 +127,7 @@ def pair(path, spec):
         instance = Instance(unzipdir, description, f"alone{offset}", start_values(spec, offset))
         alone.append(digest(np.array(trajectory(instance, input_sequence(spec, offset)))))
         instance.fmu.terminate()
-        instance.fmu.freeInstance()
+        instance.free()
     a, b = (Instance(unzipdir, description, f"together{o}", start_values(spec, o)) for o in (1, 2))
     rows_a, rows_b = [], []
     for u_a, u_b in zip(input_sequence(spec, 1), input_sequence(spec, 2)):
@@ -120,7 +136,7 @@ def pair(path, spec):
     together = [digest(np.array(rows_a)), digest(np.array(rows_b))]
     for instance in (a, b):
         instance.fmu.terminate()
-        instance.fmu.fmi2FreeInstance(instance.fmu.component)
+        instance.free()
     return {"alone": alone, "together": together}
 
 
@@ -134,8 +150,36 @@ def reset(path, spec):
         instance.fmu.reset()
         instance.initialize()
     instance.fmu.terminate()
-    instance.fmu.freeInstance()
+    instance.free()
     return {"runs": runs}
+
+
+def state(path, spec):
+    """FMU state: get, step on, restore and step again; serialize into a fresh instance and step there."""
+    unzipdir = extract(path)
+    description = read_model_description(unzipdir)
+    first = Instance(unzipdir, description, "saved", start_values(spec, 1))
+    inputs = input_sequence(spec, 1)
+    trajectory(first, inputs[:2])
+    api = ("getFMUState", "setFMUState", "serializeFMUState", "deserializeFMUState", "freeFMUState") if first.fmi3 \
+        else ("getFMUstate", "setFMUstate", "serializeFMUstate", "deSerializeFMUstate", "freeFMUstate")
+    get, put, serialize, deserialize, free = (getattr(first.fmu, name) for name in api)
+    saved, time = get(), first.time
+    data = serialize(saved)
+    ahead = digest(np.array(trajectory(first, inputs[2:])))
+    put(saved)
+    first.time = time
+    again = digest(np.array(trajectory(first, inputs[2:])))
+    free(saved)
+    second = Instance(unzipdir, description, "restored", start_values(spec, 1))
+    restored = deserialize(data)
+    getattr(second.fmu, api[1])(restored)
+    second.time = time
+    elsewhere = digest(np.array(trajectory(second, inputs[2:])))
+    for instance in (first, second):
+        instance.fmu.terminate()
+        instance.free()
+    return {"ahead": ahead, "again": again, "elsewhere": elsewhere, "bytes": len(data)}
 
 
 def status_of(call, *args):
@@ -152,13 +196,12 @@ def bad(path, spec):
     unzipdir = extract(path)
     description = read_model_description(unzipdir)
     refused = Instance(unzipdir, description, "refused", dict(start_values(spec, 0), **spec["bad"]), initialize=False)
-    statuses = {"initialize": status_of(refused.initialize),
-                "terminate": status_of(refused.fmu.fmi2Terminate, refused.fmu.component)}
-    refused.fmu.fmi2FreeInstance(refused.fmu.component)
+    statuses = {"initialize": status_of(refused.initialize), "terminate": refused.terminate_status()}
+    refused.free()
     good = Instance(unzipdir, description, "after", start_values(spec, 1))
     statuses["after"] = digest(np.array(trajectory(good, input_sequence(spec, 1))))
     good.fmu.terminate()
-    good.fmu.freeInstance()
+    good.free()
     return statuses
 
 
@@ -169,7 +212,7 @@ def main(argv):
     elif command == "once":
         report = {"digest": simulate(path, json.loads(argv[3]), int(argv[4]))}
     else:
-        report = {"pair": pair, "reset": reset, "bad": bad}[command](path, json.loads(argv[3]))
+        report = {"pair": pair, "reset": reset, "bad": bad, "state": state}[command](path, json.loads(argv[3]))
     report["project_modules"] = sorted(m for m in sys.modules if m.split(".")[0] in ("system", "components")
                                        and not getattr(sys.modules[m], "__file__", "").count("/resources/"))
     print(json.dumps(report))

@@ -1,4 +1,4 @@
-"""Our FMUs in a stranger's host: plain fmpy, none of our code in the process (issue 10).
+"""Our FMUs in a stranger's host: plain fmpy, none of our code in the process (issues 10 and 17).
 
 Each check runs `stranger.py` in its own subprocess, so that a crash fails that check and not the
 suite. The parent (this test process) only builds the FMUs and prepares inputs; the subprocess
@@ -32,6 +32,17 @@ SPECS = {
     "ObjectTrajectoryC": {"parameter": "x.amplitude", "values": [0.2, 0.21, 0.19, 0.25]},
 }
 PYTHON_FMUS = [name for name in SPECS if name != "ObjectTrajectoryC"]
+# Every FMU of fmus/, as (name, FMI version): the FMI 3 builds of the Python FMUs too (fmus/fmi3/).
+BUILDS = [(name, 2) for name in SPECS] + [(name, 3) for name in PYTHON_FMUS]
+IDS = [f"{name}-fmi{version}" for name, version in BUILDS]
+
+
+@pytest.fixture(scope="module")
+def fmu_path(built_fmu):
+    def get(name, version):
+        path = built_fmu(name)
+        return path if version == 2 else path.parent / "fmi3" / path.name
+    return get
 
 
 @pytest.fixture(scope="module")
@@ -68,10 +79,10 @@ def stranger(*args, timeout=900):
     return report
 
 
-@pytest.mark.parametrize("name", list(SPECS))
-def test_simulate_fmu_200_times_in_one_process(built_fmu, spec, name):
+@pytest.mark.parametrize("name, version", BUILDS, ids=IDS)
+def test_simulate_fmu_200_times_in_one_process(fmu_path, spec, name, version):
     """200 simulate_fmu calls, parameters cycled: each equals a fresh process's run; no leak; clean exit."""
-    path, found = built_fmu(name), spec(name)
+    path, found = fmu_path(name, version), spec(name)
     report = stranger("repeat", path, RUNS, json.dumps(found))
     fresh = {index: stranger("once", path, json.dumps(found), index)["digest"] for index in range(len(found["values"]))}
     mismatched = [i for i, d in enumerate(report["digests"]) if d != fresh[i % len(found["values"])]]
@@ -80,24 +91,42 @@ def test_simulate_fmu_200_times_in_one_process(built_fmu, spec, name):
     assert growth < 20.0, f"resident memory grew {growth:.1f} MB from run 20 to run {RUNS}"
 
 
-@pytest.mark.parametrize("name", list(SPECS))
-def test_two_instances_alive_at_once_equal_each_alone(built_fmu, spec, name):
-    report = stranger("pair", built_fmu(name), json.dumps(spec(name)))
+@pytest.mark.parametrize("name, version", BUILDS, ids=IDS)
+def test_two_instances_alive_at_once_equal_each_alone(fmu_path, spec, name, version):
+    report = stranger("pair", fmu_path(name, version), json.dumps(spec(name)))
     assert report["together"] == report["alone"]
     assert report["alone"][0] != report["alone"][1] or "input" not in spec(name), "the two runs should differ"
 
 
-@pytest.mark.parametrize("name", list(SPECS))
-def test_reset_then_a_second_run_repeats_the_first(built_fmu, spec, name):
-    first, second = stranger("reset", built_fmu(name), json.dumps(spec(name)))["runs"]
+@pytest.mark.parametrize("name, version", BUILDS, ids=IDS)
+def test_reset_then_a_second_run_repeats_the_first(fmu_path, spec, name, version):
+    first, second = stranger("reset", fmu_path(name, version), json.dumps(spec(name)))["runs"]
     assert first == second
 
 
-@pytest.mark.parametrize("name", PYTHON_FMUS)
-def test_refused_parameter_then_terminate_free_and_a_new_instance(built_fmu, spec, name):
+@pytest.mark.parametrize("name, version", [b for b in BUILDS if b[0] in PYTHON_FMUS],
+                         ids=[i for b, i in zip(BUILDS, IDS) if b[0] in PYTHON_FMUS])
+def test_refused_parameter_then_terminate_free_and_a_new_instance(fmu_path, spec, name, version):
     found = spec(name)
-    report = stranger("bad", built_fmu(name), json.dumps(found))
-    assert report["initialize"] == 3, "a refused parameter is fmi2Error from fmi2ExitInitializationMode"
+    report = stranger("bad", fmu_path(name, version), json.dumps(found))
+    assert report["initialize"] == 3, "a refused parameter is an error (3) from ExitInitializationMode"
     assert report["terminate"] == 0
-    good = stranger("pair", built_fmu(name), json.dumps(found))["alone"][0]
+    good = stranger("pair", fmu_path(name, version), json.dumps(found))["alone"][0]
     assert report["after"] == good
+
+
+@pytest.mark.parametrize("name", PYTHON_FMUS)
+def test_fmi3_build_equals_fmi2_build(fmu_path, spec, name):
+    """Driven by fmpy's FMI 3 API with the inputs the FMI 2 build gets: every output equal, bit for bit."""
+    fmi2, fmi3 = (stranger("pair", fmu_path(name, version), json.dumps(spec(name)))["alone"] for version in (2, 3))
+    assert fmi3 == fmi2
+
+
+STATEFUL = [b for b in BUILDS if b[0] in ("DualArmPlant", "CoordinatedController", "ObjectTrajectory")]
+
+
+@pytest.mark.parametrize("name, version", STATEFUL, ids=[f"{n}-fmi{v}" for n, v in STATEFUL])
+def test_fmu_state_restored_and_deserialized_continues_bit_for_bit(fmu_path, spec, name, version):
+    report = stranger("state", fmu_path(name, version), json.dumps(spec(name)))
+    assert report["again"] == report["ahead"] and report["elsewhere"] == report["ahead"]
+    assert report["bytes"] > 0
