@@ -1,0 +1,147 @@
+"""Algebraic loops at a communication point: tear variables, then fixed point with Aitken, then Newton.
+
+A loop is a strongly connected set of the variable graph (connections, and each FMU's declared output
+dependencies, or all inputs where it declares none: FMI 2.0.4 section 2.2.8). Cutting the connections
+into a few of its inputs, the *tear variables*, leaves an acyclic graph: with the torn inputs set to a
+guess x, one sweep through the loop's instances in that graph's order gives the torn inputs' new values
+G(x) (their source outputs). The loop is solved when x = G(x).
+
+`choose_tears` picks a small feedback set greedily (exact minimum feedback sets are NP-hard; loops between
+co-simulated FMUs have a handful of members). `solve` iterates on x:
+
+1. fixed point with Aitken's dynamic relaxation (Irons and Tuck, 1969; the form of Kuettler and Wall,
+   2008): x_{k+1} = x_k + w_k r_k, r_k = G(x_k) - x_k, w_{k+1} = -w_k r_k.(r_{k+1} - r_k) / |r_{k+1} - r_k|^2.
+   A loop whose members do not really depend on each other converges at the second sweep: G is constant.
+2. where that stalls or diverges, Newton on r(x) = 0 with a forward-difference Jacobian (one sweep per
+   tear variable), the step solved by least squares so that a singular Jacobian (a loop without a
+   solution, or with many) ends in a clear failure instead of a division by zero.
+
+Convergence: |r_i| <= tolerance * (1 + |x_i|) for every tear variable.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+FIXED_POINT_SHARE = 0.5   # of the iteration limit, at most, before Newton takes over
+DIVERGING = 1e3           # residual growth over the best seen that counts as diverging
+OMEGA_LIMIT = 1e4         # Aitken's relaxation factor is 1 / (1 - g) on a linear map of slope g: |g| < 0.9999 in reach
+
+
+@dataclass
+class LoopFailure(Exception):
+    """A loop did not converge: the last residual and how it was sought."""
+
+    residual: float
+    iterations: int
+    method: str
+    values: list = field(default_factory=list)
+
+    def __str__(self):
+        return (f"did not converge in {self.iterations} sweeps ({self.method}): largest residual "
+                f"{self.residual:.3g}")
+
+
+def choose_tears(nodes, edges, candidates):
+    """A small set of `candidates` (variables) whose removal leaves `edges` acyclic on `nodes`.
+
+    Greedy: while a cycle remains, remove the candidate in the largest remaining strongly connected
+    component with the most in-component edges in times out; ties by name (deterministic).
+    """
+    from system.graph import strongly_connected
+    removed = []
+    remaining = set(nodes)
+    while True:
+        cyclic = [c for c in strongly_connected(sorted(remaining), _restricted(edges, remaining))
+                  if len(c) > 1 or c[0] in edges.get(c[0], ())]
+        if not cyclic:
+            return sorted(removed)
+        component = set(max(cyclic, key=len))
+        choices = sorted(component & set(candidates))
+        if not choices:
+            raise ValueError(f"no variable of {sorted(component)} can be torn (no connected input in the cycle)")
+        inside = _restricted(edges, component)
+        score = {n: len(inside.get(n, ())) * sum(n in targets for targets in inside.values()) for n in choices}
+        best = min(choices, key=lambda n: (-score[n], n))
+        removed.append(best)
+        remaining.discard(best)
+
+
+def _restricted(edges, nodes):
+    return {a: {b for b in targets if b in nodes} for a, targets in edges.items() if a in nodes}
+
+
+def solve(sweep, x0, tolerance, iterations):
+    """Solve x = sweep(x) from `x0`; returns (x, G(x), sweeps used). Raises `LoopFailure`.
+
+    `sweep` maps the torn inputs to their new values (numpy arrays); the returned G(x) is what the
+    last sweep computed, which is what the system's stores hold afterwards.
+    """
+    x = np.asarray(x0, dtype=float)
+    g = np.asarray(sweep(x), dtype=float)
+    used = 1
+    if _converged(x, g, tolerance):
+        return x, g, used
+    x, g, used, best = _fixed_point(sweep, x, g, tolerance, max(1, int(iterations * FIXED_POINT_SHARE)), used)
+    if _converged(x, g, tolerance):
+        return x, g, used
+    return _newton(sweep, best, tolerance, iterations, used)
+
+
+def _converged(x, g, tolerance):
+    return bool(np.all(np.abs(g - x) <= tolerance * (1.0 + np.abs(x))))
+
+
+def _fixed_point(sweep, x, g, tolerance, limit, used):
+    """Aitken-relaxed fixed point until converged, diverging or `limit` sweeps; also returns the best x seen."""
+    r = g - x
+    best = (float(np.max(np.abs(r))), x, g)
+    omega = 1.0
+    while used < limit:
+        x_next = x + omega * r
+        g_next = np.asarray(sweep(x_next), dtype=float)
+        used += 1
+        r_next = g_next - x_next
+        if _converged(x_next, g_next, tolerance):
+            return x_next, g_next, used, best[1]
+        size = float(np.max(np.abs(r_next)))
+        if not np.isfinite(size) or size > DIVERGING * best[0]:
+            break
+        if size < best[0]:
+            best = (size, x_next, g_next)
+        change = r_next - r
+        if float(np.max(np.abs(change))) <= 1e-8 * max(best[0], size):
+            break   # the residual does not depend on x (to rounding): no relaxation helps; Newton will say why
+        omega = float(np.clip(-omega * float(r @ change) / float(change @ change), -OMEGA_LIMIT, OMEGA_LIMIT))
+        x, r = x_next, r_next
+    return best[1], best[2], used, best[1]
+
+
+def _newton(sweep, x, tolerance, iterations, used):
+    """Newton with a forward-difference Jacobian of r(x) = G(x) - x, from `x`.
+
+    The difference step is 1e-7 (1 + |x_i|), so the Jacobian is good to about 1e-8 relative: a
+    smallest singular value below 1e-7 of the largest (or of 1) means no unique solution.
+    """
+    g = np.asarray(sweep(x), dtype=float)
+    used += 1
+    n = len(x)
+    while used + n + 1 <= iterations:
+        r = g - x
+        jacobian = np.empty((n, n))
+        for i in range(n):
+            delta = 1e-7 * (1.0 + abs(x[i]))
+            shifted = x.copy()
+            shifted[i] += delta
+            jacobian[:, i] = ((np.asarray(sweep(shifted), dtype=float) - shifted) - r) / delta
+        used += n
+        singular_values = np.linalg.svd(jacobian, compute_uv=False)
+        if not singular_values[-1] > 1e-7 * max(1.0, singular_values[0]):
+            raise LoopFailure(float(np.max(np.abs(r))), used, "Newton: the loop's Jacobian is singular, so it has "
+                              "no unique solution", list(x))
+        x = x + np.linalg.solve(jacobian, -r)
+        g = np.asarray(sweep(x), dtype=float)
+        used += 1
+        if _converged(x, g, tolerance):
+            return x, g, used
+    raise LoopFailure(float(np.max(np.abs(g - x))), used, "fixed point with Aitken relaxation, then Newton",
+                      list(x))
