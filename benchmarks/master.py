@@ -186,6 +186,14 @@ def _float64(variable):
     return variable
 
 
+# fmpy 0.3.32's container: its modelDescription.xml numbers the variables from 0, but its binary keeps
+# value reference 0 for the time and maps reference k to the k-th variable of container.json, counted
+# from 1 (measured: fmi2SetReal on reference 1 reaches the variable described at 0; on 0 it answers
+# "Value reference 0 is not valid for variable type Float64"). Used as described, every parameter lands on
+# the variable before it and reading the output reads another: the "different result" seen earlier.
+CONTAINER_SHIFT = 1
+
+
 def time_container(container, n_steps):
     """The container FMU driven by fmpy's FMU2Slave: one doStep per step for all three instances."""
     from fmpy import extract, read_model_description
@@ -197,7 +205,7 @@ def time_container(container, n_steps):
     slave.setupExperiment(startTime=0.0)
     for v in md.modelVariables:  # the parameters, explicitly (the start values alone are not applied)
         if v.causality == "parameter":
-            slave.setReal([v.valueReference], [float(v.start)])
+            slave.setReal([v.valueReference + CONTAINER_SHIFT], [float(v.start)])
     slave.enterInitializationMode()
     slave.exitInitializationMode()
     do_step, component = slave._functions["fmi2DoStep"], slave.component
@@ -205,7 +213,7 @@ def time_container(container, n_steps):
     for k in range(n_steps):
         do_step(component, k * H, H, 1)
     elapsed = time.perf_counter() - started
-    x = slave.getReal([0])[0]
+    x = slave.getReal([CONTAINER_SHIFT])[0]
     slave.terminate()
     slave.fmi2FreeInstance(slave.component)
     return elapsed, x
