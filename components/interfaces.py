@@ -465,3 +465,148 @@ def supervisor_parameters():
     keep = lambda n: not n.startswith(("object.mass", "object.inertia"))  # noqa: E731
     capture = _named(plant_parameters(), lambda n: n.startswith("capture."))
     return robot_geometry_parameters() + _named(object_parameters(), keep) + capture + supervisor_settings()
+
+
+# ============================================================================= 3D plant (DualArmPlant3D)
+# The 3D section of INTERFACES.md: quaternions qw, qx, qy, qz (Hamilton, body to I), velocities of centroids
+# (of the tool point for ee*) in I, angular velocities in I, wrenches in I about the grip point.
+MAX_JOINTS_3D = 7
+POSE_3D = ("x", "y", "z", "qw", "qx", "qy", "qz")
+TWIST_3D = ("vx", "vy", "vz", "wx", "wy", "wz")
+ACCELERATION_3D = ("ax", "ay", "az", "alphax", "alphay", "alphaz")
+WRENCH_3D = ("fx", "fy", "fz", "mx", "my", "mz")
+DEFAULT_ROBOT_URDF = "components/spatial/robots/servicer.urdf"   # relative to the FMU's resources/
+PLANAR_ROBOT_URDF = "components/spatial/robots/zhao_planar.urdf"
+
+
+def plant3d_inputs():
+    ports = [Port(f"arm{a}.tau{k}", "N.m", f"joint torque of arm {a}, joint {k} (ignored beyond the arm's joints)")
+             for a in ARMS for k in range(1, MAX_JOINTS_3D + 1)]
+    ports += [Port(f"base.f{c}", "N", f"control force on the base centroid along the base body {c} axis; 0 = free-floating")
+              for c in "xyz"]
+    ports += [Port(f"base.t{c}", "N.m", f"control torque on the base about its body {c} axis") for c in "xyz"]
+    ports.append(Port("grasp", None, "true: close the grippers (engage once both end-effectors are within capture "
+                      "tolerance); false: release. Starts true so that a plant started grasped (grasped0) keeps its grasp",
+                      start=True, kind="Boolean"))
+    return tuple(ports)
+
+
+def _pose_twist_3d(prefix, what, point):
+    rows = [(f"{prefix}.{c}", "m", f"{what}: {point} {c} position in I") for c in "xyz"]
+    rows += [(f"{prefix}.q{c}", None, f"{what}: attitude quaternion {c} (Hamilton, body to I; unit, sign-continuous)")
+             for c in "wxyz"]
+    rows += [(f"{prefix}.v{c}", "m/s", f"{what}: {point} velocity {c} in I") for c in "xyz"]
+    rows += [(f"{prefix}.w{c}", "rad/s", f"{what}: angular velocity {c} in I") for c in "xyz"]
+    return rows
+
+
+def plant3d_outputs():
+    """Outputs of the 3D plant: none has direct feedthrough while stepping (see `plant_outputs`)."""
+    actuation = tuple(p.name for p in plant3d_inputs())
+    rows = _pose_twist_3d("base", "base", "centroid")
+    for a in ARMS:
+        rows += [(f"arm{a}.q{k}", "rad", f"joint angle of arm {a}, joint {k} (0 beyond the arm's joints)")
+                 for k in range(1, MAX_JOINTS_3D + 1)]
+        rows += [(f"arm{a}.qd{k}", "rad/s", f"joint rate of arm {a}, joint {k}") for k in range(1, MAX_JOINTS_3D + 1)]
+    for a in ARMS:
+        rows += _pose_twist_3d(f"ee{a}", f"end-effector {a} (tool frame of arm {a})", "tool point")
+    rows += _pose_twist_3d("object", "object", "centroid")
+    ports = [_out(n, u, d) for n, u, d in rows]
+    ports += [_out(f"object.{c}", "m/s2", f"object centroid acceleration {c[1]} in I (held inputs)", init_depends_on=actuation)
+              for c in ACCELERATION_3D[:3]]
+    ports += [_out(f"object.{c}", "rad/s2", f"object angular acceleration {c[-1]} in I (held inputs)",
+                   init_depends_on=actuation) for c in ACCELERATION_3D[3:]]
+    for a in ARMS:
+        ports += [_out(f"wrench{a}.{c}", "N" if c[0] == "f" else "N.m",
+                       f"{'force' if c[0] == 'f' else 'moment about the grip point'} {c[1]} that end-effector {a} applies "
+                       "to the object, in I; 0 when not grasped", init_depends_on=actuation) for c in WRENCH_3D]
+    ports += [_out("grasped", None, "both grasps engaged (closed kinematic chain)", init_depends_on=("grasp",),
+                   kind="Boolean", start=False)]
+    ports += [_out(f"momentum.p{c}", "N.s", f"total linear momentum of robot and object, {c}, in I") for c in "xyz"]
+    ports += [_out(f"momentum.L{c}", "N.m.s", f"total angular momentum about the origin of I, {c}") for c in "xyz"]
+    ports += [_out("energy.kinetic", "J", "total kinetic energy"),
+              _out("constraint.residual", "m", "largest position error (m) or attitude error (rad) of either weld; "
+                   "0 when not grasped")]
+    return tuple(ports)
+
+
+# The default object: a 1 m x 0.4 m x 0.4 m, 50 kg box (a uniform box's inertia) held by its two 0.4 m x 0.4 m end
+# faces, 0.5 m either side of its centroid along its y axis; each tool frame's z axis points into the object.
+SERVICER_OBJECT = {"object.mass": 50.0, "object.size.x": 0.4, "object.size.y": 1.0, "object.size.z": 0.4}
+SERVICER_GRIPS = {1: (0.0, 0.5, 0.0, pi / 2, 0.0, 0.0), 2: (0.0, -0.5, 0.0, -pi / 2, 0.0, 0.0)}   # x y z roll pitch yaw
+# Initial posture of each arm (the IK's reference: the grasp closest to it), elbows up (z = 0.79 m) and slightly out:
+# the exact grasp is within 0.01 rad of it, and each arm's 6 x 7 tool Jacobian has condition number 3.7 there.
+SERVICER_Q0 = {1: (-0.21, -0.94, 0.53, 1.84, 1.86, -1.91, 1.0), 2: (0.21, -0.94, -0.53, 1.84, -1.86, -1.91, -1.0)}
+SERVICER_OBJECT_POSITION = (2.0, 0.0, 0.0)   # centroid 1.3 m in front of the base's face
+
+
+def _box_inertia(mass, x, y, z):
+    return {"object.inertia.xx": mass * (y * y + z * z) / 12, "object.inertia.yy": mass * (x * x + z * z) / 12,
+            "object.inertia.zz": mass * (x * x + y * y) / 12}
+
+
+def plant3d_robot_parameters():
+    """The robot and its tool frames (URDF conventions: components/spatial/urdf.py)."""
+    return (Port("robot.urdf", None, "URDF file of the robot (root link = base, two chains of revolute joints = the arms); "
+                 "a relative path is taken from the FMU's resources/ folder", DEFAULT_ROBOT_URDF, "String"),
+            Port("robot.tool1", None, "URDF link whose frame is the tool frame of arm 1 (the chain carrying it is arm 1); "
+                 "empty for both: chains in file order, tool = last joint's child link", "arm1_tool", "String"),
+            Port("robot.tool2", None, "URDF link whose frame is the tool frame of arm 2", "arm2_tool", "String"))
+
+
+def plant3d_object_parameters():
+    """The object: mass, centroidal inertia (object frame), box outline, grip frames, approach direction."""
+    inertia = _box_inertia(*(SERVICER_OBJECT[k] for k in ("object.mass", "object.size.x", "object.size.y", "object.size.z")))
+    p = [Port("object.mass", "kg", "object mass", SERVICER_OBJECT["object.mass"])]
+    p += [Port(f"object.inertia.{c}", "kg.m2", f"object inertia tensor about its centroid, object frame, {c}",
+               inertia.get(f"object.inertia.{c}", 0.0)) for c in ("xx", "yy", "zz", "xy", "xz", "yz")]
+    p += [Port(f"object.size.{c}", "m", f"object box outline, extent along the object frame {c} axis (pictures and "
+               "clearance only)", SERVICER_OBJECT[f"object.size.{c}"]) for c in "xyz"]
+    for a in ARMS:
+        x, y, z, roll, pitch, yaw = SERVICER_GRIPS[a]
+        p += [Port(f"object.grip{a}.{c}", "m", f"grip frame {a}: origin {c} in the object frame", v)
+              for c, v in zip("xyz", (x, y, z))]
+        p += [Port(f"object.grip{a}.{c}", "rad", f"grip frame {a}: attitude in the object frame, URDF rpy ({c})", v)
+              for c, v in zip(("roll", "pitch", "yaw"), (roll, pitch, yaw))]
+    p += [Port(f"object.approach.{c}", None, f"direction of approach for gripping (Wang's n_O), object frame, {c}", v)
+          for c, v in zip("xyz", (-1.0, 0.0, 0.0))]
+    return tuple(p)
+
+
+def _initial_body_3d(prefix, what, position):
+    p = [Port(f"{prefix}.{c}0", "m", f"initial {what} {c} in I", v) for c, v in zip("xyz", position)]
+    p += [Port(f"{prefix}.q{c}0", None, f"initial {what} attitude quaternion {c} (normalized at initialization)",
+               1.0 if c == "w" else 0.0) for c in "wxyz"]
+    p += [Port(f"{prefix}.v{c}0", "m/s", f"initial {what} velocity {c} in I") for c in "xyz"]
+    p += [Port(f"{prefix}.w{c}0", "rad/s", f"initial {what} angular velocity {c} in I") for c in "xyz"]
+    return p
+
+
+def plant3d_initial_parameters(q0=None, object_position=SERVICER_OBJECT_POSITION):
+    q0 = q0 or SERVICER_Q0
+    p = _initial_body_3d("base", "base centroid", (0.0, 0.0, 0.0))
+    for a in ARMS:
+        for k in range(1, MAX_JOINTS_3D + 1):
+            p += [Port(f"arm{a}.q{k}_0", "rad", f"initial angle of arm {a}, joint {k} (with solve_ik0: the posture the "
+                       "grasp is closest to)", q0[a][k - 1]),
+                  Port(f"arm{a}.qd{k}_0", "rad/s", f"initial rate of arm {a}, joint {k}")]
+    p += _initial_body_3d("object", "object centroid", object_position)
+    p += [Port("grasped0", None, "start with the grasp engaged (closed chain); the state must satisfy it within capture "
+               "tolerance", True, "Boolean"),
+          Port("solve_ik0", None, "with grasped0: find the joint angles by inverse kinematics (the solution closest to "
+               "arm*.q*_0) and make the velocities consistent, keeping the base and object as given", True, "Boolean")]
+    return p
+
+
+def plant3d_parameters():
+    """Every parameter of DualArmPlant3D; defaults: the servicer robot holding a 1 m box, at rest, grasped."""
+    capture = _named(plant_parameters(), lambda n: n.startswith("capture."))
+    integrator = _named(plant_parameters(), lambda n: n.startswith("integrator."))
+    return (plant3d_robot_parameters() + plant3d_object_parameters() + capture
+            + tuple(plant3d_initial_parameters()) + integrator)
+
+
+def plant3d_model_parameters():
+    """What a controller needs to build the same Pinocchio model as the plant (same names and defaults)."""
+    keep = ("robot.", "object.mass", "object.inertia", "object.grip")
+    return _named(plant3d_parameters(), lambda n: n.startswith(keep))

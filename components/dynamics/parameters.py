@@ -88,7 +88,7 @@ class PlantParameters:
         n = p["n_links"]
         if not 1 <= n <= MAX_LINKS:
             raise ConfigurationError(f"n_links must be in 1..{MAX_LINKS}, got {n}")
-        return cls(_robot(p, n), _object(p), _capture(p), _initial(p, n), _integrator(p))
+        return cls(_robot(p, n), _object(p), capture_tolerance(p), _initial(p, n), integrator_settings(p))
 
 
 def positive_parameter(p, name):
@@ -139,7 +139,8 @@ def _object(p):
                         grips, finite_parameter(p, "object.approach"))
 
 
-def _capture(p):
+def capture_tolerance(p):
+    """The capture tolerances capture.position, .angle, .speed, .rate (each > 0)."""
     return CaptureTolerance(*(positive_parameter(p, f"capture.{k}") for k in ("position", "angle", "speed", "rate")))
 
 
@@ -151,7 +152,8 @@ def _initial(p, n):
     return InitialState(base, q, qd, obj, bool(p["grasped0"]), bool(p["solve_ik0"]))
 
 
-def _integrator(p):
+def integrator_settings(p):
+    """integrator.method (DOP853 or DOPRI5), integrator.rtol, integrator.atol."""
     method = p["integrator.method"]
     if str(method).upper() not in INTEGRATOR_METHODS:
         raise ConfigurationError(f"integrator.method must be one of {', '.join(INTEGRATOR_METHODS)}, got {method!r}")
