@@ -601,7 +601,9 @@ def plant3d_initial_parameters(q0=None, object_position=SERVICER_OBJECT_POSITION
 def plant3d_parameters():
     """Every parameter of DualArmPlant3D; defaults: the servicer robot holding a 1 m box, at rest, grasped."""
     capture = _named(plant_parameters(), lambda n: n.startswith("capture."))
-    integrator = _named(plant_parameters(), lambda n: n.startswith("integrator."))
+    # DOPRI5 by default: on the grasped servicer it meets the tolerances in one 7-stage step per 10 ms where
+    # DOP853 takes 12 stages (benchmarks/plant3d.py); DOP853 is the better choice for fast free motions.
+    integrator = _with_defaults(_named(plant_parameters(), lambda n: n.startswith("integrator.")), {"integrator.method": "DOPRI5"})
     return (plant3d_robot_parameters() + plant3d_object_parameters() + capture
             + tuple(plant3d_initial_parameters()) + integrator)
 

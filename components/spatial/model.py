@@ -23,6 +23,8 @@ from components.spatial.urdf import read_robot
 
 OBJECT_JOINT = "plant_object_root"
 OBJECT_FRAME = "plant_object"
+BASE_FRAME = "plant_base_centroid"
+RESERVED = (OBJECT_JOINT, OBJECT_FRAME, BASE_FRAME, "plant_object_grip1", "plant_object_grip2")
 
 
 @dataclass(frozen=True)
@@ -48,6 +50,8 @@ class Layout:
     base_com: np.ndarray  # base centroid in the root link frame (the base body includes every link fixed to it)
     object_q: slice
     object_v: slice
+    base_frame: int       # frame at the base centroid, axes of the root link
+    object_frame: int     # frame at the object centroid, axes of the object
 
 
 def build_model(robot, target):
@@ -60,18 +64,20 @@ def build_model(robot, target):
     except (RuntimeError, ValueError) as err:   # what the URDF check lets through and Pinocchio refuses
         raise ConfigurationError(f"robot.urdf: Pinocchio cannot read {robot.path}: {err}") from None
     model.gravity = pin.Motion.Zero()
-    for name in (OBJECT_JOINT, OBJECT_FRAME, "plant_object_grip1", "plant_object_grip2"):
+    for name in RESERVED:
         if model.existFrame(name):
             raise ConfigurationError(f"robot.urdf: {robot.path} uses the name {name!r}, which the plant reserves for the object")
     obj = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), OBJECT_JOINT)
     model.appendBodyToJoint(obj, pin.Inertia(target.mass, np.zeros(3), np.asarray(target.inertia)), pin.SE3.Identity())
-    model.addFrame(pin.Frame(OBJECT_FRAME, obj, 0, pin.SE3.Identity(), pin.FrameType.BODY))
+    object_frame = model.addFrame(pin.Frame(OBJECT_FRAME, obj, 0, pin.SE3.Identity(), pin.FrameType.BODY))
+    base_com = model.inertias[1].lever.copy()
+    base_frame = model.addFrame(pin.Frame(BASE_FRAME, 1, 0, pin.SE3(np.eye(3), base_com), pin.FrameType.OP_FRAME))
     grips = tuple(model.addFrame(pin.Frame(f"plant_object_grip{a}", obj, 0, g, pin.FrameType.OP_FRAME))
                   for a, g in zip((1, 2), target.grips))
     arm_q, arm_v = zip(*(_arm_slices(model, arm.joints) for arm in robot.arms))
     ees = tuple(model.getFrameId(arm.tool, pin.FrameType.BODY) for arm in robot.arms)
     layout = Layout(model.nq, model.nv, arm_q, arm_v, tuple(len(arm.joints) for arm in robot.arms), 1, obj, ees, grips,
-                    model.inertias[1].lever.copy(), slice(model.nq - 7, model.nq), slice(model.nv - 6, model.nv))
+                    base_com, slice(model.nq - 7, model.nq), slice(model.nv - 6, model.nv), base_frame, object_frame)
     return model, layout
 
 
@@ -105,7 +111,7 @@ def free_flyer_velocity(q_joint, linear, angular, com=np.zeros(3)):
     """Free-flyer v (6,) (joint frame) from the centroid velocity and the angular velocity, both in I."""
     rotation = pin.Quaternion(q_joint[6], q_joint[3], q_joint[4], q_joint[5]).toRotationMatrix()
     omega_local = rotation.T @ np.asarray(angular, float)
-    return np.concatenate((rotation.T @ np.asarray(linear, float) - np.cross(omega_local, com), omega_local))
+    return np.concatenate((rotation.T @ np.asarray(linear, float) - pin.skew(omega_local) @ com, omega_local))
 
 
 def grip_placement(x, y, z, roll, pitch, yaw):

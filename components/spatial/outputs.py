@@ -10,7 +10,6 @@ than pi between two communication points.
 """
 from functools import lru_cache
 
-import numpy as np
 import pinocchio as pin
 
 from components.interfaces import ARMS, MAX_JOINTS_3D, POSE_3D, TWIST_3D, plant3d_outputs
@@ -19,46 +18,47 @@ LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class EndEffectorSigns:
-    """The last output quaternion of each tool frame, to keep their signs continuous."""
+    """The last output quaternion (qw, qx, qy, qz) of each tool frame, to keep their signs continuous."""
 
     def __init__(self, references):
-        self.references = np.array(references, dtype=float)
+        self.references = [list(map(float, r)) for r in references]
 
     @classmethod
     def at(cls, plant):
         """References at the plant's initial state: the quaternions with qw >= 0."""
         pin.framesForwardKinematics(plant.model, plant.data, plant.q)
-        quats = [wxyz(plant.data.oMf[ee].rotation) for ee in plant.layout.ee_frames]
-        return cls([quat if quat[0] >= 0 else -quat for quat in quats])
+        quats = [wxyz(plant.data.oMf[ee]) for ee in plant.layout.ee_frames]
+        return cls([quat if quat[0] >= 0 else [-c for c in quat] for quat in quats])
 
     def orient(self, i, quat):
         """`quat` or -quat, whichever is closer to the last output of tool frame i; becomes the new reference."""
-        if quat @ self.references[i] < 0:
-            quat = -quat
+        if sum(a * b for a, b in zip(quat, self.references[i])) < 0:
+            quat = [-c for c in quat]
         self.references[i] = quat
         return quat
 
     def get_state(self):
-        return self.references.tolist()
+        return [list(r) for r in self.references]
 
     def set_state(self, state):
-        self.references = np.array(state, dtype=float)
+        self.references = [list(map(float, r)) for r in state]
 
 
-def wxyz(rotation):
-    """Unit quaternion (qw, qx, qy, qz) of a rotation matrix (either sign)."""
-    x, y, z, w = pin.Quaternion(rotation).coeffs()
-    return np.array([w, x, y, z])
+def wxyz(placement):
+    """Unit quaternion [qw, qx, qy, qz] (either sign) of a placement's rotation."""
+    x, y, z, w = pin.SE3ToXYZQUAT(placement).tolist()[3:]
+    return [w, x, y, z]
 
 
-def total_momentum(model, data, q, v):
-    """Total linear momentum in I and angular momentum about the origin of I, (6,), from Pinocchio.
+def total_momentum(model, data):
+    """Total linear momentum in I and angular momentum about the origin of I, [6]. Needs first-order FK.
 
-    `computeCentroidalMomentum` gives them about the centre of mass; moving the reference point to the origin adds c x p.
+    `computeCentroidalMomentum` gives them about the centre of mass c (axes of I); about the origin,
+    L_O = L_c + c x p.
     """
-    hg = pin.computeCentroidalMomentum(model, data, q, v)
-    p = hg.linear
-    return np.concatenate((p, hg.angular + np.cross(data.com[0], p)))
+    px, py, pz, lx, ly, lz = pin.computeCentroidalMomentum(model, data).vector.tolist()
+    cx, cy, cz = data.com[0].tolist()
+    return [px, py, pz, lx + cy * pz - cz * py, ly + cz * px - cx * pz, lz + cx * py - cy * px]
 
 
 @lru_cache(maxsize=None)
@@ -74,32 +74,23 @@ def _names(n_joints):
     return joints + bodies + rest, absent
 
 
-def _free_body(q_joint, v_joint, com):
-    """Centroid position, quaternion (wxyz), centroid velocity and angular velocity in I, of a free-flyer (13,)."""
-    rotation = pin.Quaternion(q_joint[6], q_joint[3], q_joint[4], q_joint[5]).toRotationMatrix()
-    linear, angular = v_joint[:3], v_joint[3:]
-    return np.concatenate((q_joint[:3] + rotation @ com, (q_joint[6], q_joint[3], q_joint[4], q_joint[5]),
-                           rotation @ (linear + np.cross(angular, com)), rotation @ angular))
+def _bodies(plant):
+    """Pose (quaternion wxyz) and velocity in I of base centroid, tool frames and object centroid, [52].
 
-
-def _end_effectors(plant):
-    """Tool frame poses (quaternion sign-continuous) and tip velocities in I, (26,). Needs FK with velocities."""
-    values = []
-    for i, ee in enumerate(plant.layout.ee_frames):
-        placement = plant.data.oMf[ee]
-        twist = pin.getFrameVelocity(plant.model, plant.data, ee, LWA)
-        values += [placement.translation, plant.signs.orient(i, wxyz(placement.rotation)), twist.linear, twist.angular]
-    return np.concatenate(values)
-
-
-def _object_acceleration(q_object, v_object, a_object):
-    """Classical acceleration of the object's centroid and its angular acceleration, in I, (6,).
-
-    Pinocchio's a is the rate of the body-frame twist; the centroid is the joint origin, so
-    d/dt (R v) = R (a_lin + omega x v) and d/dt (R omega) = R a_ang.
+    Needs forward kinematics with velocities and the frame placements. The free-flyers' quaternions are the
+    state's own; the tool frames' come from their rotations, with the sign kept continuous.
     """
-    rotation = pin.Quaternion(q_object[6], q_object[3], q_object[4], q_object[5]).toRotationMatrix()
-    return np.concatenate((rotation @ (a_object[:3] + np.cross(v_object[3:], v_object[:3])), rotation @ a_object[3:]))
+    model, data, lay = plant.model, plant.data, plant.layout
+    base_x, base_y, base_z, base_w = plant.q[3:7].tolist()
+    obj_x, obj_y, obj_z, obj_w = plant.q[lay.object_q][3:7].tolist()
+    values = data.oMf[lay.base_frame].translation.tolist() + [base_w, base_x, base_y, base_z]
+    values += pin.getFrameVelocity(model, data, lay.base_frame, LWA).vector.tolist()
+    for i, ee in enumerate(lay.ee_frames):
+        pose = pin.SE3ToXYZQUAT(data.oMf[ee]).tolist()
+        values += pose[:3] + plant.signs.orient(i, [pose[6], pose[3], pose[4], pose[5]])
+        values += pin.getFrameVelocity(model, data, ee, LWA).vector.tolist()
+    values += data.oMf[lay.object_frame].translation.tolist() + [obj_w, obj_x, obj_y, obj_z]
+    return values + pin.getFrameVelocity(model, data, lay.object_frame, LWA).vector.tolist()
 
 
 def plant_outputs(plant, tau):
@@ -108,18 +99,18 @@ def plant_outputs(plant, tau):
     q, v = plant.q, plant.v
     names, absent = _names(lay.n_joints)
     acceleration = plant.acceleration(q, v, tau)
-    wrenches = plant.closure.wrenches(data) if plant.grasped else np.zeros((2, 6))
-    pin.forwardKinematics(model, data, q, v)
+    wrenches = plant.closure.wrenches(data).ravel().tolist() if plant.grasped else [0.0] * 12
+    pin.forwardKinematics(model, data, q, v, acceleration)
     pin.updateFramePlacements(model, data)
     residual = plant.closure.residual(data) if plant.grasped else 0.0
-    energy = pin.computeKineticEnergy(model, data)
-    values = np.concatenate(
-        [np.concatenate((q[aq], v[av])) for aq, av in zip(lay.arm_q, lay.arm_v)]
-        + [_free_body(q[0:7], v[0:6], lay.base_com), _end_effectors(plant),
-           _free_body(q[lay.object_q], v[lay.object_v], np.zeros(3)),
-           _object_acceleration(q[lay.object_q], v[lay.object_v], acceleration[lay.object_v]),
-           wrenches.ravel(), total_momentum(model, data, q, v), (energy, residual)])
+    values = []
+    for arm_q, arm_v in zip(lay.arm_q, lay.arm_v):
+        values += q[arm_q].tolist() + v[arm_v].tolist()
+    values += _bodies(plant)
+    # The object frame is its centroid: its classical acceleration is the centroid's.
+    values += pin.getFrameClassicalAcceleration(model, data, lay.object_frame, LWA).vector.tolist() + wrenches
+    values += total_momentum(model, data) + [pin.computeKineticEnergy(model, data), residual]
     out = dict(absent)
-    out.update(zip(names, values.tolist()))
+    out.update(zip(names, values))
     out["grasped"] = plant.grasped
     return out

@@ -25,7 +25,7 @@ from scipy.integrate import ode
 
 from components.errors import IntegrationError, require_finite
 from components.interfaces import ARMS, plant3d_inputs
-from components.spatial.closure import Closure, hand_offsets, mass_weighted_correction, relative_motion
+from components.spatial.closure import Closure, hand_offsets, is_redundant, mass_weighted_correction, relative_motion
 from components.spatial.initial import check_grasp, initial_coordinates, solve_grasp_ik
 from components.spatial.model import load
 from components.spatial.outputs import EndEffectorSigns, plant_outputs
@@ -46,10 +46,10 @@ class DualArmPlant3DModel:
         self.data = self.model.createData()
         self.nq, self.nv = self.model.nq, self.model.nv
         self.closure = None
-        self._torque_names = tuple(tuple(f"arm{a}.tau{k}" for k in range(1, n + 1))
-                                   for a, n in zip(ARMS, self.layout.n_joints))
+        self._forces = _ForceMap(self.layout)
         self.q, self.v = self._initial_state()
         self.signs = EndEffectorSigns.at(self)
+        self._solvers, self._tau = {}, np.zeros(self.nv)
 
     @classmethod
     def from_parameters(cls, signals, resources=None):
@@ -73,10 +73,13 @@ class DualArmPlant3DModel:
         return q, v
 
     # ------------------------------------------------------------------ grasp events
-    def _weld(self, q):
-        """Close both hands where they are: each weld offset is the hand's pose in its grip frame."""
-        offsets = hand_offsets(self.model, self.data, self.layout, q)
-        self.closure = Closure(self.model, self.layout, self.params.target.grips, offsets)
+    def _weld(self, q, offsets=None):
+        """Close both hands with these offsets (default: where they are, each hand's pose in its grip frame)."""
+        if offsets is None:
+            offsets = hand_offsets(self.model, self.data, self.layout, q)
+        closure = Closure(self.model, self.layout, self.params.target.grips, offsets)
+        redundant = is_redundant(closure.jacobian(self.data, q))   # a function of q and the offsets: restorable
+        self.closure = Closure(self.model, self.layout, self.params.target.grips, offsets, redundant)
 
     def within_capture(self, q, v):
         """True when both hands are within the capture tolerances of their grip frames (position, angle, speed, rate)."""
@@ -94,18 +97,8 @@ class DualArmPlant3DModel:
 
     # ------------------------------------------------------------------ dynamics
     def generalized_forces(self, signals):
-        """Joint torques, and the base force and torque (base body frame, force at the centroid), as generalized forces.
-
-        The base's generalized force is a wrench in its joint frame, the root
-        link frame: constant while the inputs are held, however the base turns.
-        """
-        tau = np.zeros(self.nv)
-        force = np.array([signals[n] for n in BASE_FORCE], dtype=float)
-        tau[0:3] = force
-        tau[3:6] = np.array([signals[n] for n in BASE_TORQUE], dtype=float) + np.cross(self.layout.base_com, force)
-        for arm_v, names in zip(self.layout.arm_v, self._torque_names):
-            tau[arm_v] = [signals[n] for n in names]
-        return tau
+        """Joint torques, and the base force and torque (base body frame, force at the centroid), as generalized forces."""
+        return self._forces(signals)
 
     def acceleration(self, q, v, tau):
         """Generalized acceleration: constrained dynamics when grasped, ABA otherwise."""
@@ -113,24 +106,35 @@ class DualArmPlant3DModel:
             return self.closure.acceleration(self.data, q, v, tau)
         return pin.aba(self.model, self.data, q, v, tau)
 
+    def _rhs(self, _t, x):
+        q, v = x[:self.nq], x[self.nq:]
+        return np.concatenate((pin.tangentMapProduct(self.model, q, v), self.acceleration(q, v, self._tau)))
+
+    def _solver(self, dt):
+        """A scipy `ode` per communication step size, kept (building one costs as much as 2 aba): its
+        `set_initial_value` resets it fully, so every step starts afresh and a restored state continues bit for bit.
+
+        The first try is the whole communication step (as in the plane): one DOPRI5 step usually suffices.
+        """
+        if dt not in self._solvers:
+            if len(self._solvers) >= 8:   # a master varying its step: keep the few latest
+                self._solvers.pop(next(iter(self._solvers)))
+            cfg = self.params.integrator
+            self._solvers[dt] = ode(self._rhs).set_integrator(cfg.method.lower(), rtol=cfg.rtol, atol=cfg.atol,
+                                                              nsteps=MAX_INTERNAL_STEPS, first_step=dt)
+        return self._solvers[dt]
+
     def _integrate(self, tau, t, dt):
-        model, nq = self.model, self.nq
-
-        def rhs(_t, x):
-            q, v = x[:nq], x[nq:]
-            return np.concatenate((pin.tangentMapProduct(model, q, v), self.acceleration(q, v, tau)))
-
-        cfg = self.params.integrator
-        # First try the whole communication step (as in the plane): one DOP853 step of 12 stages usually suffices.
-        solver = ode(rhs).set_integrator(cfg.method.lower(), rtol=cfg.rtol, atol=cfg.atol, nsteps=MAX_INTERNAL_STEPS,
-                                         first_step=dt)
+        self._tau = tau
+        solver = self._solver(dt)
         solver.set_initial_value(np.concatenate((self.q, self.v)), t)
         x = solver.integrate(t + dt)
         if not solver.successful():
+            cfg = self.params.integrator
             raise IntegrationError(f"{cfg.method} failed between t = {t:.9g} s and {t + dt:.9g} s "
                                    f"(return code {solver.get_return_code()}); reduce the communication step "
                                    f"or loosen integrator.rtol / integrator.atol")
-        return pin.normalize(model, x[:nq]), x[nq:]
+        return pin.normalize(self.model, x[:self.nq]), x[self.nq:]
 
     # ------------------------------------------------------------------ block protocol
     def step(self, signals, t, dt):
@@ -154,5 +158,29 @@ class DualArmPlant3DModel:
         self.q, self.v = np.array(state["q"], dtype=float), np.array(state["v"], dtype=float)
         self.signs.set_state(state["signs"])
         offsets = state["offsets"]
-        self.closure = None if offsets is None else Closure(self.model, self.layout, self.params.target.grips,
-                                                            [pin.SE3(np.array(o)) for o in offsets])
+        self.closure = None
+        if offsets is not None:
+            self._weld(self.q, [pin.SE3(np.array(o)) for o in offsets])
+
+
+class _ForceMap:
+    """Generalized forces from the input signals: joint torques, base force (at the centroid) and torque.
+
+    The base's generalized force is a wrench in its joint frame, the root link
+    frame: constant while the inputs are held, however the base turns.
+    """
+
+    def __init__(self, layout):
+        arms = [(f"arm{a}.tau{k}", arm_v.start + k - 1) for a, n, arm_v in zip(ARMS, layout.n_joints, layout.arm_v)
+                for k in range(1, n + 1)]
+        self.names = BASE_FORCE + BASE_TORQUE + tuple(name for name, _ in arms)
+        self.index = np.array([0, 1, 2, 3, 4, 5] + [i for _, i in arms])
+        self.nv = layout.nv
+        self.com_cross = pin.skew(layout.base_com)   # c x f as a matrix (np.cross costs 20 us per call)
+
+    def __call__(self, signals):
+        values = np.array([signals[n] for n in self.names], dtype=float)
+        tau = np.zeros(self.nv)
+        tau[self.index] = values
+        tau[3:6] += self.com_cross @ values[:3]
+        return tau

@@ -50,3 +50,29 @@ def near_grasp(open_plant):
     q0 = {f"arm{a}.q{k}_0": zhao.get(f"arm{a}.q{k}") for a in (1, 2) for k in (1, 2, 3)}
     shift = {"object.x0": zhao.get("object.x") + 0.003, "object.y0": zhao.get("object.y") - 0.002}
     return dict({"grasped0": False}, **q0, **shift, **APPROACH)
+
+
+# ----------------------------------------------------------------------------- the 3D plant
+@pytest.fixture(scope="session")
+def plant3d_fmu(built_fmu):
+    """Path of the DualArmPlant3D FMU built for this test run."""
+    return built_fmu("DualArmPlant3D")
+
+
+@pytest.fixture(scope="session")
+def plant3d_defaults():
+    """Every DualArmPlant3D parameter at its default (the servicer holding its box), name -> value."""
+    from components.interfaces import plant3d_parameters
+    return {p.name: p.start for p in plant3d_parameters()}
+
+
+@pytest.fixture
+def open_plant3d(open_fmu, plant3d_fmu):
+    """open_plant3d(parameters=None, inputs=None, **kwargs) -> FmuHarness of the 3D plant, initialized."""
+    def open_one(parameters=None, inputs=None, initialize=True, **kwargs):
+        harness = open_fmu(plant3d_fmu, parameters=parameters, initialize=False, **kwargs)
+        harness.set(inputs or {})
+        if initialize:
+            harness.initialize()
+        return harness
+    return open_one
