@@ -612,3 +612,20 @@ def plant3d_model_parameters():
     """What a controller needs to build the same Pinocchio model as the plant (same names and defaults)."""
     keep = ("robot.", "object.mass", "object.inertia", "object.grip")
     return _named(plant3d_parameters(), lambda n: n.startswith(keep))
+
+
+def _zhao_planar_3d():
+    """DualArmPlant3D parameters that make it the planar DualArmPlant at its defaults (Zhao et al. sec. 4)."""
+    values = {"robot.urdf": PLANAR_ROBOT_URDF, "robot.tool1": "arm1_tool", "robot.tool2": "arm2_tool",
+              "object.mass": 10.0, "object.inertia.xx": 15.0, "object.inertia.yy": 15.0, "object.inertia.zz": 15.0,
+              "object.size.x": 1.0, "object.size.y": 0.2, "object.size.z": 0.2,
+              "object.approach.x": 0.0, "object.approach.y": 1.0, "object.approach.z": 0.0,
+              "base.x0": 1.5, "base.y0": 0.0, "base.z0": 0.0, "object.x0": 1.5, "object.y0": 1.0, "object.z0": 0.0}
+    for a, (x, yaw) in zip(ARMS, ((-0.5, 0.0), (0.5, pi))):
+        values.update({f"object.grip{a}.x": x, f"object.grip{a}.y": 0.0, f"object.grip{a}.z": 0.0,
+                       f"object.grip{a}.roll": 0.0, f"object.grip{a}.pitch": 0.0, f"object.grip{a}.yaw": yaw})
+        values.update({f"arm{a}.q{k}_0": ZHAO_Q0[a][k - 1] if k <= 3 else 0.0 for k in range(1, MAX_JOINTS_3D + 1)})
+    return values
+
+
+ZHAO_PLANAR_3D = _zhao_planar_3d()

@@ -35,7 +35,7 @@ class Closure:
         redundant : whether the 12 weld rows may be dependent (`is_redundant`); independent welds are
         solved exactly without the proximal iterations, at 15 % less cost.
         """
-        self.model, self.layout = model, layout
+        self.model, self.layout, self.redundant = model, layout, redundant
         self.settings = PROXIMAL if redundant else EXACT
         self.offsets = tuple(offsets) if offsets is not None else (pin.SE3.Identity(), pin.SE3.Identity())
         self.targets = tuple(g * o for g, o in zip(grips, self.offsets))   # in the object frame

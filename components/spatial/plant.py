@@ -73,12 +73,15 @@ class DualArmPlant3DModel:
         return q, v
 
     # ------------------------------------------------------------------ grasp events
-    def _weld(self, q, offsets=None):
-        """Close both hands with these offsets (default: where they are, each hand's pose in its grip frame)."""
+    def _weld(self, q, offsets=None, redundant=None):
+        """Close both hands with these offsets (default: where they are, each hand's pose in its grip frame).
+
+        redundant : whether the welds' rows are dependent (default: found from the Jacobian at q).
+        """
         if offsets is None:
             offsets = hand_offsets(self.model, self.data, self.layout, q)
-        closure = Closure(self.model, self.layout, self.params.target.grips, offsets)
-        redundant = is_redundant(closure.jacobian(self.data, q))   # a function of q and the offsets: restorable
+        if redundant is None:
+            redundant = is_redundant(Closure(self.model, self.layout, self.params.target.grips, offsets).jacobian(self.data, q))
         self.closure = Closure(self.model, self.layout, self.params.target.grips, offsets, redundant)
 
     def within_capture(self, q, v):
@@ -151,16 +154,17 @@ class DualArmPlant3DModel:
         return plant_outputs(self, self.generalized_forces(signals))
 
     def get_state(self):
-        return {"q": self.q.tolist(), "v": self.v.tolist(), "signs": self.signs.get_state(),
-                "offsets": None if self.closure is None else [o.homogeneous.tolist() for o in self.closure.offsets]}
+        grasp = None if self.closure is None else {"offsets": [o.homogeneous.tolist() for o in self.closure.offsets],
+                                                    "redundant": self.closure.redundant}
+        return {"q": self.q.tolist(), "v": self.v.tolist(), "signs": self.signs.get_state(), "grasp": grasp}
 
     def set_state(self, state):
         self.q, self.v = np.array(state["q"], dtype=float), np.array(state["v"], dtype=float)
         self.signs.set_state(state["signs"])
-        offsets = state["offsets"]
+        grasp = state["grasp"]
         self.closure = None
-        if offsets is not None:
-            self._weld(self.q, [pin.SE3(np.array(o)) for o in offsets])
+        if grasp is not None:
+            self._weld(self.q, [pin.SE3(np.array(o)) for o in grasp["offsets"]], grasp["redundant"])
 
 
 class _ForceMap:
