@@ -1,10 +1,13 @@
 """Cost of the 3D plant: one 10 ms doStep through the built FMU, where the time goes, in units of pin.aba.
 
-    python benchmarks/plant3d.py [--steps 400] [--urdf PATH]
+    python benchmarks/plant3d.py [--steps 400] [--torque 0.5] [--urdf PATH] [--method DOPRI5 DOP853]
 
 For the default robot (the servicer: 1000 kg base, two 7-joint arms, nv = 26
 with the object), free (object free, grasp false) and grasped, with random
-joint torques held over each step, it prints:
+joint torques held over each step (normal, 0.5 N m by default: the free arms'
+joints reach about 4 rad/s within the 4 s, eight times the URDF's velocity
+limits; at 2 N m they spin at 16 rad/s, where DOP853 becomes the cheaper
+method), it prints:
 - one 10 ms fmi2DoStep through the built FMU (fmpy, no harness);
 - `DualArmPlant3DModel.step` called directly, and its parts: the integrator
   (DOP853 and its right-hand sides: count per step and cost each), the
@@ -12,17 +15,16 @@ joint torques held over each step, it prints:
   input checks); FMI and pythonfmu overhead = FMU step - direct step;
 - one `pin.aba` and one constrained evaluation (`Closure.acceleration`) on the
   same model and state.
+for each integration method asked for (default: both; DOPRI5 is the plant's default).
 Every cost is also given in units of `pin.aba` measured in the same run
 (medians of interleaved batches: the machine is shared, so absolute times
 drift while ratios hold). Target (issue 13): a grasped step within 40 aba.
 """
 import argparse
-import ctypes
 import subprocess
 import sys
 import tempfile
 import time
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -42,23 +44,13 @@ CASES = {"free": {"grasped0": False, "grasp": False}, "grasped": {}}
 TORQUES = [f"arm{a}.tau{k}" for a in (1, 2) for k in range(1, 8)]
 
 
-def torque_sequence(n_steps, seed=0):
-    return np.random.default_rng(seed).normal(0.0, 2.0, (n_steps, len(TORQUES)))
+def torque_sequence(n_steps, sigma, seed=0):
+    return np.random.default_rng(seed).normal(0.0, sigma, (n_steps, len(TORQUES)))
 
 
 def build(folder):
     subprocess.run([sys.executable, str(ROOT / "build.py"), "--dest", str(folder), NAME], check=True, capture_output=True)
     return Path(folder) / f"{NAME}.fmu"
-
-
-def import_entry_module(fmu, folder):
-    """Import the FMU's entry module once, so that pythonfmu 0.7.0 can instantiate it (see benchmarks/plant.py)."""
-    with zipfile.ZipFile(fmu) as archive:
-        archive.extractall(folder)
-    sys.path.insert(0, str(Path(folder) / "resources"))
-    __import__(NAME)
-    sys.path.pop(0)
-    return sys.modules[NAME]
 
 
 class AbaClock:
@@ -79,18 +71,17 @@ class AbaClock:
         return float(np.median(self.samples))
 
 
-def fmu_step_costs(fmu, entry, values, torques, clock):
-    """Time of each doStep (inputs set before it, outside the timing), s."""
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-    description = read_model_description(str(fmu))
-    refs = {v.name: v for v in description.modelVariables}
-    ctypes.pythonapi.Py_IncRef(ctypes.py_object(entry.__dict__))
-    slave = FMU2Slave(guid=description.guid, unzipDirectory=extract(str(fmu)), modelIdentifier=NAME, instanceName="bench")
-    slave.instantiate()
+def fmu_step_costs(fmu, values, torques, clock):
+    """Time of each doStep (inputs set before it, outside the timing), s. Instantiated through
+    `system.runtime.Session`, which works around pythonfmu 0.7.0's instantiation and exit bugs."""
+    from system.runtime import default_session
+    session = default_session()
+    refs = {v.name: v for v in session.model_description(fmu).modelVariables}
+    slave, _ = session.instantiate(Path(fmu), "bench")
     slave.setupExperiment(startTime=0.0)
+    setters = {"Boolean": slave.setBoolean, "Real": slave.setReal, "String": slave.setString}
     for name, value in values.items():
-        (slave.setBoolean if refs[name].type == "Boolean" else slave.setReal)([refs[name].valueReference], [value])
+        setters[refs[name].type]([refs[name].valueReference], [value])
     slave.enterInitializationMode()
     slave.exitInitializationMode()
     torque_refs = [refs[n].valueReference for n in TORQUES]
@@ -103,7 +94,7 @@ def fmu_step_costs(fmu, entry, values, torques, clock):
         slave.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
         times.append(time.perf_counter() - started)
     slave.terminate()
-    slave.freeInstance()
+    session.release(slave)
     return times
 
 
@@ -146,17 +137,19 @@ def direct_parts(values, torques, clock):
         tau = b.generalized_forces(signals)
         counter.calls, counter.seconds = 0, 0.0
         started = time.perf_counter()
-        q, v = b._integrate(tau, k * H, H)
+        q, v, evaluated = b._integrate(tau, k * H, H)
         parts["integrate"].append(time.perf_counter() - started)
         parts["rhs"].append(counter.seconds)
         parts["rhs_count"].append(counter.calls)
         if b.closure is not None:
             started = time.perf_counter()
-            b.closure.project(b.data, q, v)
+            projected = b.closure.project(b.data, q, v)
             parts["project"].append(time.perf_counter() - started)
-        b.q, b.v = a.q.copy(), a.v.copy()
+            if projected[0] is not q or projected[1] is not v:
+                q, v, evaluated = projected[0], projected[1], None
+        b.q, b.v = q, v
         started = time.perf_counter()
-        plant_outputs(b, tau)
+        plant_outputs(b, tau, evaluated)
         parts["outputs"].append(time.perf_counter() - started)
     b.acceleration = counter.function
     return parts, b
@@ -184,10 +177,10 @@ def report(case, nv, fmu_times, parts, aba, constrained):
     rest = med["step"] - med["integrate"] - med["project"] - med["outputs"]
     line = lambda label, seconds, extra="": print(f"  {label:32s}{us(seconds):8.1f} us {seconds / aba:7.1f} aba{extra}")  # noqa: E731
     print(f"{case}: nv = {nv}, pin.aba = {us(aba):.2f} us (same model, median of samples between the steps)")
-    line("FMU doStep (10 ms)", fmu, "   (target <= 40 aba)" if case == "grasped" else "")
+    line("FMU doStep (10 ms)", fmu, "   (target <= 40 aba)" if case.endswith("grasped") else "")
     line("DualArmPlant3DModel.step", med["step"], f"   -> FMI/pythonfmu overhead {us(fmu - med['step']):.1f} us")
     line("  integrator", med["integrate"], f"   = {med['rhs_count']:.0f} evaluations x {us(med['rhs'] / med['rhs_count']):.1f} us"
-         f" + DOP853/scipy/tangent map {us(med['integrate'] - med['rhs']):.1f} us")
+         f" + scipy, tangent map, normalization {us(med['integrate'] - med['rhs']):.1f} us")
     line("  projection", med["project"])
     line("  outputs", med["outputs"])
     line("  rest (grasp update, checks)", rest)
@@ -199,19 +192,22 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=400, help="steps of 10 ms per measurement (default 400)")
     parser.add_argument("--urdf", help="another robot (tool frames: each chain's last link)")
+    parser.add_argument("--method", nargs="+", default=["DOPRI5", "DOP853"], help="integration methods to measure")
+    parser.add_argument("--torque", type=float, default=0.5, help="standard deviation of the random joint torques, N m")
     args = parser.parse_args(argv)
-    torques = torque_sequence(args.steps)
+    torques = torque_sequence(args.steps, args.torque)
     with tempfile.TemporaryDirectory(prefix="plant3d_bench_") as tmp:
         fmu = build(tmp)
-        entry = import_entry_module(fmu, Path(tmp) / "entry")
-        for case, values in CASES.items():
-            if args.urdf:
-                values = dict(values, **{"robot.urdf": str(Path(args.urdf).resolve()), "robot.tool1": "", "robot.tool2": ""})
-            clock = AbaClock(DualArmPlant3DModel.from_parameters(model_signals(values)))
-            fmu_times = fmu_step_costs(fmu, entry, values, torques, clock)
-            parts, plant = direct_parts(values, torques, clock)
-            constrained = constrained_cost(plant, clock)
-            report(case, plant.nv, fmu_times, parts, clock.median(), constrained)
+        for method in args.method:
+            for case, values in CASES.items():
+                values = dict(values, **{"integrator.method": method})
+                if args.urdf:
+                    values.update({"robot.urdf": str(Path(args.urdf).resolve()), "robot.tool1": "", "robot.tool2": ""})
+                clock = AbaClock(DualArmPlant3DModel.from_parameters(model_signals(values)))
+                fmu_times = fmu_step_costs(fmu, values, torques, clock)
+                parts, plant = direct_parts(values, torques, clock)
+                constrained = constrained_cost(plant, clock)
+                report(f"{method}, {case}", plant.nv, fmu_times, parts, clock.median(), constrained)
     return 0
 
 

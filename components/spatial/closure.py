@@ -85,35 +85,31 @@ class Closure:
         return pin.getConstraintsJacobian(self.model, data, self.welds, self.weld_datas)
 
     def violations(self, data, q, v):
-        """Weld errors (`_error_vector`) and weld twists (J v), (12,) each, from one forward kinematics pass.
+        """Weld errors (`_error_vector`) and weld twists J v, (12,) each."""
+        error, rate, _ = self._violations(data, q, v)
+        return error, rate
 
-        The weld twist is the hand's twist minus the target's, both in the hand frame: what
-        `jacobian(data, q) @ v` gives, without the Jacobian.
-        """
-        pin.forwardKinematics(self.model, data, q, v)
-        self._place(data)
-        rates = []
-        for weld, weld_data in zip(self._welds, self._weld_datas):
-            hand = weld.joint1_placement.actInv(data.v[weld.joint1_id])
-            target = weld_data.c1Mc2.act(weld.joint2_placement.actInv(data.v[weld.joint2_id]))
-            rates.append((hand - target).vector)
-        return self._error_vector(data), np.concatenate(rates)
+    def _violations(self, data, q, v):
+        # One computeJointJacobians and getConstraintsJacobian cost less than the weld twists from frame
+        # velocities (measured 3.9 us against 11 us: fewer Python calls).
+        jacobian = self.jacobian(data, q)
+        return self._error_vector(data), jacobian @ v, jacobian
 
     def project(self, data, q, v, iterations=4, threshold=PROJECTION_THRESHOLD):
         """Project (q, v) onto the closed chain: Gauss-Newton position steps in the M metric, then velocities.
 
         A correction is applied only while an error exceeds `threshold` (m, rad; m/s, rad/s): it spares
-        the mass-matrix solves on the many steps that need none.
+        the mass-matrix solves on the many steps that need none. Returns the same arrays when none is needed.
         """
-        error, rate = self.violations(data, q, v)
+        error, rate, jacobian = self._violations(data, q, v)
         for _ in range(iterations):
             if np.abs(error).max() < threshold:
                 break
-            q = pin.integrate(self.model, q, mass_weighted_correction(self.model, data, q, self.jacobian(data, q), error))
-            error, rate = self.violations(data, q, v)
+            q = pin.integrate(self.model, q, mass_weighted_correction(self.model, data, q, jacobian, error))
+            error, rate, jacobian = self._violations(data, q, v)
         if np.abs(rate).max() < threshold:
             return q, v
-        return q, v - mass_weighted_correction(self.model, data, q, self.jacobian(data, q), rate)
+        return q, v - mass_weighted_correction(self.model, data, q, jacobian, rate)
 
     def wrenches(self, data):
         """Wrench (fx, fy, fz, mx, my, mz) each hand applies to the object, in I, about the weld point, (2, 6).

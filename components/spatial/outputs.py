@@ -93,12 +93,17 @@ def _bodies(plant):
     return values + pin.getFrameVelocity(model, data, lay.object_frame, LWA).vector.tolist()
 
 
-def plant_outputs(plant, tau):
-    """Every output at the plant's current state, with generalized forces `tau` (the held inputs)."""
+def plant_outputs(plant, tau, acceleration=None):
+    """Every output at the plant's current state, with generalized forces `tau` (the held inputs).
+
+    acceleration : the generalized acceleration at this state and `tau`, if already evaluated with
+        plant.data (whose weld forces then belong to it); computed when None.
+    """
     model, data, lay = plant.model, plant.data, plant.layout
     q, v = plant.q, plant.v
     names, absent = _names(lay.n_joints)
-    acceleration = plant.acceleration(q, v, tau)
+    if acceleration is None:
+        acceleration = plant.acceleration(q, v, tau)
     wrenches = plant.closure.wrenches(data).ravel().tolist() if plant.grasped else [0.0] * 12
     pin.forwardKinematics(model, data, q, v, acceleration)
     pin.updateFramePlacements(model, data)

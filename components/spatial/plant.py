@@ -11,13 +11,18 @@ Integration on the configuration manifold: the integrator's state is (q, v)
 in R^(nq + nv) with q' = T(q) v, T Pinocchio's tangent map (exact: for a free-
 flyer, p' = R v_lin and quat' = quat * (0, omega) / 2). Its exact flow keeps
 each quaternion's norm (quat' is orthogonal to quat), so the numerical
-solution leaves the unit sphere only by the integrator's local error; the
-quaternions are normalized at the end of each communication step, a
-projection onto the invariant manifold that keeps the order of the method
-(Hairer, Lubich and Wanner, Geometric Numerical Integration, sec. IV.4).
-Within a step they are off unit by the local error (1e-13 at the default
-tolerances), which perturbs the rotation matrices Pinocchio builds by as much:
-below the integrator's own tolerance.
+solution leaves the unit sphere only by the integrator's local error; at the
+end of a communication step the quaternions are normalized when a norm is off
+by more than `NORM_TOLERANCE`, a projection onto the invariant manifold that
+keeps the order of the method (Hairer, Lubich and Wanner, Geometric Numerical
+Integration, sec. IV.4). Measured on the servicer, a 10 ms step moves the norms
+by one rounding unit (2e-16), so the projection is rarely needed; within a step
+the rotation matrices Pinocchio builds are off by as little.
+
+The outputs need the accelerations and weld forces at the end state with the
+held inputs: when the integrator's last evaluation was at exactly that state
+(DOPRI5 and DOP853 end an accepted step with it) and neither normalization nor
+projection changed it, they are taken from it instead of being computed again.
 """
 import numpy as np
 import pinocchio as pin
@@ -32,6 +37,7 @@ from components.spatial.outputs import EndEffectorSigns, plant_outputs
 from components.spatial.parameters import Plant3DParameters
 
 MAX_INTERNAL_STEPS = 100_000   # per communication step; more means the ODE is too stiff for an explicit method
+NORM_TOLERANCE = 1e-14         # quaternions further than this from unit norm are normalized (outputs promise 1e-12)
 ACTUATION = tuple(p.name for p in plant3d_inputs() if p.kind == "Real")
 BASE_FORCE = tuple(f"base.f{c}" for c in "xyz")
 BASE_TORQUE = tuple(f"base.t{c}" for c in "xyz")
@@ -49,7 +55,7 @@ class DualArmPlant3DModel:
         self._forces = _ForceMap(self.layout)
         self.q, self.v = self._initial_state()
         self.signs = EndEffectorSigns.at(self)
-        self._solvers, self._tau = {}, np.zeros(self.nv)
+        self._solvers, self._tau, self._last = {}, np.zeros(self.nv), (None, None)
 
     @classmethod
     def from_parameters(cls, signals, resources=None):
@@ -111,7 +117,9 @@ class DualArmPlant3DModel:
 
     def _rhs(self, _t, x):
         q, v = x[:self.nq], x[self.nq:]
-        return np.concatenate((pin.tangentMapProduct(self.model, q, v), self.acceleration(q, v, self._tau)))
+        acceleration = self.acceleration(q, v, self._tau)
+        self._last = (x.copy(), acceleration)   # x may be the integrator's work memory: keep a copy
+        return np.concatenate((pin.tangentMapProduct(self.model, q, v), acceleration))
 
     def _solver(self, dt):
         """A scipy `ode` per communication step size, kept (building one costs as much as 2 aba): its
@@ -128,6 +136,8 @@ class DualArmPlant3DModel:
         return self._solvers[dt]
 
     def _integrate(self, tau, t, dt):
+        """(q, v) at t + dt with the held generalized forces, and the acceleration there if the last evaluation
+        was at exactly that state (then data.lambda_c holds its weld forces), else None."""
         self._tau = tau
         solver = self._solver(dt)
         solver.set_initial_value(np.concatenate((self.q, self.v)), t)
@@ -137,18 +147,24 @@ class DualArmPlant3DModel:
             raise IntegrationError(f"{cfg.method} failed between t = {t:.9g} s and {t + dt:.9g} s "
                                    f"(return code {solver.get_return_code()}); reduce the communication step "
                                    f"or loosen integrator.rtol / integrator.atol")
-        return pin.normalize(self.model, x[:self.nq]), x[self.nq:]
+        q, v = x[:self.nq], x[self.nq:]
+        evaluated = self._last[1] if np.array_equal(self._last[0], x) else None
+        if not pin.isNormalized(self.model, q, NORM_TOLERANCE):
+            q, evaluated = pin.normalize(self.model, q), None
+        return q, v, evaluated
 
     # ------------------------------------------------------------------ block protocol
     def step(self, signals, t, dt):
         require_finite(signals, ACTUATION)
         self._update_grasp(bool(signals["grasp"]))
         tau = self.generalized_forces(signals)
-        q, v = self._integrate(tau, t, dt)
+        q, v, evaluated = self._integrate(tau, t, dt)
         if self.closure is not None:
-            q, v = self.closure.project(self.data, q, v)
+            projected = self.closure.project(self.data, q, v)
+            if projected[0] is not q or projected[1] is not v:
+                q, v, evaluated = projected[0], projected[1], None
         self.q, self.v = q, v
-        return plant_outputs(self, tau)
+        return plant_outputs(self, tau, evaluated)
 
     def outputs(self, signals):
         return plant_outputs(self, self.generalized_forces(signals))

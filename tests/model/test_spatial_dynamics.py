@@ -183,3 +183,22 @@ def test_the_integrator_keeps_quaternions_unit_to_its_local_error():
     assert abs(np.linalg.norm(quat) - 1) < 1e-12
     exact = pin.integrate(plant.model, plant.q, 0.01 * plant.v)[plant.layout.object_q]
     assert np.max(np.abs(pin.normalize(plant.model, x[:plant.nq])[plant.layout.object_q] - exact)) < 1e-12
+
+
+@pytest.mark.parametrize("robot", ["servicer", "planar"])
+def test_outputs_taken_from_the_integrators_last_evaluation_equal_a_fresh_evaluation(robot):
+    """A grasped step: its outputs (accelerations and weld forces from the integrator's last evaluation, at the end
+    state) equal those the plant computes afresh at that state, to 1e-12 of each output's scale (the proximal
+    solver of the redundant planar welds starts from the previous forces; the exact one gives equal bits); and the
+    step made no evaluation beyond the integrator's (7 for one DOPRI5 step)."""
+    s = signals(**(ZHAO_PLANAR_3D if robot == "planar" else {}))
+    plant = DualArmPlant3DModel.from_parameters(s)
+    s.update({"arm1.tau2": 1.0, "arm2.tau3": -0.5})
+    calls = []
+    acceleration = plant.acceleration
+    plant.acceleration = lambda q, v, tau: calls.append(1) or acceleration(q, v, tau)
+    stepped = plant.step(s, 0.0, 0.01)
+    assert len(calls) == 7
+    fresh = plant.outputs(s)
+    for name, value in stepped.items():
+        assert abs(value - fresh[name]) <= 1e-12 * max(1.0, abs(fresh[name])), name
