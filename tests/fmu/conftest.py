@@ -19,20 +19,25 @@ def plant_defaults():
     return {p.name: p.start for p in plant_parameters()}
 
 
-@pytest.fixture
-def open_plant(open_fmu, plant_fmu):
-    """open_plant(parameters=None, inputs=None, **kwargs) -> FmuHarness of the plant, initialized.
+def plant_opener(open_fmu, path):
+    """open(parameters=None, inputs=None, initialize=True, **kwargs) -> FmuHarness of the FMU at `path`.
 
     `inputs` are set before initialization (e.g. ``{"grasp": False}``), so the
     first outputs are consistent with them.
     """
     def open_one(parameters=None, inputs=None, initialize=True, **kwargs):
-        harness = open_fmu(plant_fmu, parameters=parameters, initialize=False, **kwargs)
+        harness = open_fmu(path, parameters=parameters, initialize=False, **kwargs)
         harness.set(inputs or {})
         if initialize:
             harness.initialize()
         return harness
     return open_one
+
+
+@pytest.fixture
+def open_plant(open_fmu, plant_fmu):
+    """open_plant(parameters=None, inputs=None, **kwargs) -> FmuHarness of the plant, initialized."""
+    return plant_opener(open_fmu, plant_fmu)
 
 
 APPROACH = {"base.vx0": 0.05, "object.vx0": 0.06, "object.omega0": 0.01}   # hands 0.011 m/s, 0.01 rad/s from grips
@@ -69,10 +74,4 @@ def plant3d_defaults():
 @pytest.fixture
 def open_plant3d(open_fmu, plant3d_fmu):
     """open_plant3d(parameters=None, inputs=None, **kwargs) -> FmuHarness of the 3D plant, initialized."""
-    def open_one(parameters=None, inputs=None, initialize=True, **kwargs):
-        harness = open_fmu(plant3d_fmu, parameters=parameters, initialize=False, **kwargs)
-        harness.set(inputs or {})
-        if initialize:
-            harness.initialize()
-        return harness
-    return open_one
+    return plant_opener(open_fmu, plant3d_fmu)

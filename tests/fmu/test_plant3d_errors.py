@@ -16,10 +16,7 @@ import pytest
 
 from plant3d_common import ROOT, SERVICER
 from system.harness import FmuCallError
-
-
-def messages(error):
-    return " | ".join(message for _, message in error.log)
+from test_plant_errors import messages
 
 
 def assert_fresh_instance_works(open_plant3d):

@@ -5,22 +5,9 @@ across a release and across a grasp engagement.
 velocity, weld offsets, the tool frames' quaternion signs) is restored exactly and a step is a deterministic
 function of it and the inputs.
 """
-import numpy as np
-
 from plant3d_common import torques
 from test_plant3d_grasp import near_grasp  # noqa: F401  (fixture)
-
-SEGMENT = 30   # steps of 10 ms after the saved point
-
-
-def run_segment(plant, inputs, grasp):
-    """30 steps from the current time with the given torques and grasp input; every output at every step."""
-    return plant.run(plant.time + SEGMENT * 0.01, 0.01, inputs=dict(inputs, grasp=grasp))
-
-
-def assert_identical(a, b):
-    for name in a.dtype.names:
-        assert np.array_equal(a[name], b[name]), f"{name} differs: max {np.max(np.abs(a[name] - b[name]))!r}"
+from test_plant_state import SEGMENT, assert_identical, run_segment
 
 
 def test_restore_across_a_release_is_bit_identical(open_plant3d):
