@@ -66,7 +66,8 @@ def build_model(robot, target):
     model.gravity = pin.Motion.Zero()
     for name in RESERVED:
         if model.existFrame(name):
-            raise ConfigurationError(f"robot.urdf: {robot.path} uses the name {name!r}, which the plant reserves for the object")
+            raise ConfigurationError(f"robot.urdf: {robot.path} uses the name {name!r}, which the plant reserves "
+                                     "for the object")
     obj = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), OBJECT_JOINT)
     model.appendBodyToJoint(obj, pin.Inertia(target.mass, np.zeros(3), np.asarray(target.inertia)), pin.SE3.Identity())
     object_frame = model.addFrame(pin.Frame(OBJECT_FRAME, obj, 0, pin.SE3.Identity(), pin.FrameType.BODY))

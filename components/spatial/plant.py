@@ -87,7 +87,8 @@ class DualArmPlant3DModel:
         if offsets is None:
             offsets = hand_offsets(self.model, self.data, self.layout, q)
         if redundant is None:
-            redundant = is_redundant(Closure(self.model, self.layout, self.params.target.grips, offsets).jacobian(self.data, q))
+            nominal = Closure(self.model, self.layout, self.params.target.grips, offsets)
+            redundant = is_redundant(nominal.jacobian(self.data, q))
         self.closure = Closure(self.model, self.layout, self.params.target.grips, offsets, redundant)
 
     def within_capture(self, q, v):

@@ -108,12 +108,14 @@ def _joints(root, path, links):
         parent, child = (element.find(tag).get("link") if element.find(tag) is not None else None
                          for tag in ("parent", "child"))
         if kind not in ALLOWED_JOINTS:
-            hint = " (use type=\"revolute\": the plant needs an angle, joint limits are not enforced)" if kind == "continuous" else ""
+            hint = (" (use type=\"revolute\": the plant needs an angle, joint limits are not enforced)"
+                    if kind == "continuous" else "")
             raise ConfigurationError(f"robot.urdf: {path}: joint {name!r} ({parent} -> {child}) is {kind!r}; the plant "
                                      f"takes revolute and fixed joints only{hint}")
         for role, link in (("parent", parent), ("child", child)):
             if link not in links:
-                raise ConfigurationError(f"robot.urdf: {path}: joint {name!r} names {role} link {link!r}, which is not defined")
+                raise ConfigurationError(f"robot.urdf: {path}: joint {name!r} names {role} link {link!r}, "
+                                         "which is not defined")
         if kind == "revolute":
             _check_axis(path, name, element)
         joints[name] = _Joint(name, kind, parent, child)
@@ -128,7 +130,8 @@ def _check_axis(path, name, element):
     except ValueError:
         values = np.array([])
     if values.shape != (3,) or not np.all(np.isfinite(values)) or np.linalg.norm(values) < 1e-12:
-        raise ConfigurationError(f"robot.urdf: {path}: joint {name!r} has axis {text!r}; it needs three finite numbers, not all zero")
+        raise ConfigurationError(f"robot.urdf: {path}: joint {name!r} has axis {text!r}; it needs three finite "
+                                 "numbers, not all zero")
 
 
 def _root_link(path, links, joints):

@@ -9,7 +9,6 @@ state, so like angular momentum and energy it drifts with the integrator's
 global error, orders of magnitude below rtol x (number of steps).
 """
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from plant3d_common import (ARMS, FREE, MOMENTA, MOVING, RELEASED, STATE, STEP, check, servicer_kinematics, stack,
                             torques)

@@ -56,7 +56,8 @@ def test_planar_urdf_gives_the_planar_plant(open_fmu, planar_fmu, plant3d_fmu, g
     planar.set(grasp)
     planar.initialize()
     rows2 = planar.run(n_steps * 0.01, 0.01, inputs=signals)
-    spatial = open_fmu(plant3d_fmu, parameters=dict(ZHAO_PLANAR_3D, **start, **TIGHT), initialize=False, instance_name="spatial")
+    spatial = open_fmu(plant3d_fmu, parameters=dict(ZHAO_PLANAR_3D, **start, **TIGHT), initialize=False,
+                       instance_name="spatial")
     spatial.set(grasp)
     spatial.initialize()
     rows3 = spatial.run(n_steps * 0.01, 0.01, inputs=in_3d(signals))

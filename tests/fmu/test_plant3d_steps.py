@@ -61,6 +61,6 @@ def test_initialization_mode_gives_the_constrained_dynamics_at_a_hand_made_torqu
     check("init mode: |m a - f1 - f2| / max |f|",
           float(np.max(np.abs(plant3d_defaults["object.mass"] * acceleration - forces.sum(axis=0)))) / np.max(np.abs(forces)),
           1e-12)
-    check("init mode: linear in the torque at rest", float(np.max(np.abs(values[1] - 2 * values[0]))) / np.max(np.abs(values[1])),
-          1e-12)
+    check("init mode: linear in the torque at rest",
+          float(np.max(np.abs(values[1] - 2 * values[0]))) / np.max(np.abs(values[1])), 1e-12)
     plant.initialize()
