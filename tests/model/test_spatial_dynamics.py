@@ -3,7 +3,8 @@
 - the constrained dynamics (constraintDynamics, exact and proximal) against a KKT system on crba,
   nonLinearEffects, the weld Jacobian and the weld drift from frame accelerations;
 - the grasp impulse: internal (momentum unchanged), plastic (weld twists zero), equal to a KKT impulse solve
-  (pin.impulseDynamics cannot check it: it leaves joint2's body out, treating each weld as a hand held in I);
+  (pin.impulseDynamics cannot check it: in pin 4.1 it takes the pre-impact weld velocity from joint1's body
+  alone, so a weld whose joint2 body moves is not made rigid; measured on two unit free bodies);
 - the projection onto the closed chain; the inverse kinematics' redundancy choice; the default posture;
 - a base force given in the body frame at the centroid, for a base whose link frame is not its centroid;
 - the integration on the configuration manifold (quaternions).
