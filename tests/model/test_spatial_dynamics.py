@@ -203,3 +203,27 @@ def test_outputs_taken_from_the_integrators_last_evaluation_equal_a_fresh_evalua
     fresh = plant.outputs(s)
     for name, value in stepped.items():
         assert abs(value - fresh[name]) <= 1e-12 * max(1.0, abs(fresh[name])), name
+
+
+def test_arms_of_one_and_seven_joints(tmp_path):
+    """The servicer with arm 1 cut to its first joint (the tool fixed to link 1): the plant builds, arm 1's absent
+    joints read 0 and ignore their torques, and free-floating motion keeps all six momentum components to
+    1e-12 N s (against ~4 N m s of angular momentum: the integrator's error over 0.5 s is far smaller)."""
+    tree = ET.parse(SERVICER)
+    root = tree.getroot()
+    cut = {f"arm1_joint{k}" for k in range(2, 8)} | {f"arm1_link{k}" for k in range(2, 8)}
+    for element in [e for e in list(root) if e.get("name") in cut]:
+        root.remove(element)
+    next(j for j in root.findall("joint") if j.get("name") == "arm1_tool_joint").find("parent").set("link", "arm1_link1")
+    tree.write(tmp_path / "short.urdf")
+    s = signals(**{"robot.urdf": str(tmp_path / "short.urdf"), "grasped0": False, "grasp": False, "base.wz0": 0.01,
+                   "arm1.tau1": 0.3, "arm1.tau5": 100.0, "arm2.tau2": -0.2})
+    plant = DualArmPlant3DModel.from_parameters(s)
+    assert plant.layout.n_joints == (1, 7) and plant.nv == 6 + 8 + 6
+    first = plant.outputs(s)
+    for k in range(50):
+        last = plant.step(s, 0.01 * k, 0.01)
+    assert all(last[f"arm1.{kind}{k}"] == 0.0 for kind in ("q", "qd") for k in range(2, 8))
+    assert abs(last["arm1.qd1"]) > 1e-3
+    momentum = [n for n in last if n.startswith("momentum.")]
+    assert max(abs(last[n] - first[n]) for n in momentum) < 1e-12
