@@ -24,6 +24,8 @@ held inputs: when the integrator's last evaluation was at exactly that state
 (DOPRI5 and DOP853 end an accepted step with it) and neither normalization nor
 projection changed it, they are taken from it instead of being computed again.
 """
+import weakref
+
 import numpy as np
 import pinocchio as pin
 from scipy.integrate import ode
@@ -126,14 +128,17 @@ class DualArmPlant3DModel:
         """A scipy `ode` per communication step size, kept (building one costs as much as 2 aba): its
         `set_initial_value` resets it fully, so every step starts afresh and a restored state continues bit for bit.
 
+        It holds the plant only weakly, as the planar plant's does: scipy's `ode` never releases some references
+        it takes at each integration, so a strong one would keep every plant alive (components/dynamics/plant.py).
         The first try is the whole communication step (as in the plane): one DOPRI5 step usually suffices.
         """
         if dt not in self._solvers:
             if len(self._solvers) >= 8:   # a master varying its step: keep the few latest
                 self._solvers.pop(next(iter(self._solvers)))
             cfg = self.params.integrator
-            self._solvers[dt] = ode(self._rhs).set_integrator(cfg.method.lower(), rtol=cfg.rtol, atol=cfg.atol,
-                                                              nsteps=MAX_INTERNAL_STEPS, first_step=dt)
+            rhs = weakref.WeakMethod(self._rhs)
+            self._solvers[dt] = ode(lambda t, x: rhs()(t, x)).set_integrator(
+                cfg.method.lower(), rtol=cfg.rtol, atol=cfg.atol, nsteps=MAX_INTERNAL_STEPS, first_step=dt)
         return self._solvers[dt]
 
     def _integrate(self, tau, t, dt):

@@ -1,10 +1,10 @@
 """Bad URDFs, bad parameters and bad inputs through the built 3D plant: one test per named error, the culprit
 (file, link, joint, parameter, input) named in the FMU's log, and the host surviving.
 
-A refused URDF or parameter makes fmi2ExitInitializationMode fail (pythonfmu reports fmi2Fatal, see
-components/fmu/ports.py) with a `ConfigurationError`; a non-finite input makes fmi2DoStep return fmi2Discard
-with an `InputError`. After each, a fresh instance is opened and stepped: the host process (this test) goes on.
-One test runs the whole sequence in a separate Python process, which must exit cleanly.
+A refused URDF or parameter makes fmi2ExitInitializationMode return fmi2Error with a `ConfigurationError`; a
+non-finite input makes fmi2DoStep return fmi2Error with an `InputError` (components/fmu/host.py). After each, a
+fresh instance is opened and stepped: the host process (this test) goes on. One test runs the whole sequence in
+a separate Python process, which must exit cleanly.
 """
 import copy
 import math
@@ -30,7 +30,7 @@ def refused_at_initialization(open_plant3d, parameters):
     plant = open_plant3d(parameters, initialize=False)
     with pytest.raises(FmuCallError) as caught:
         plant.initialize()
-    assert caught.value.call == "fmi2ExitInitializationMode" and caught.value.status in ("error", "fatal")
+    assert caught.value.call == "fmi2ExitInitializationMode" and caught.value.status == "error"
     return messages(caught.value)
 
 
@@ -121,12 +121,12 @@ def test_inconsistent_grasped_start_is_refused_with_inconsistent_state_error(ope
 # ----------------------------------------------------------------------------- bad inputs
 @pytest.mark.parametrize("name", ["arm1.tau3", "arm2.tau7", "base.fz", "base.ty"])
 @pytest.mark.parametrize("value", [math.nan, math.inf])
-def test_non_finite_input_is_discarded_with_input_error(open_plant3d, name, value):
+def test_non_finite_input_is_an_error_naming_it(open_plant3d, name, value):
     plant = open_plant3d()
     plant.step(0.01)
     with pytest.raises(FmuCallError) as caught:
         plant.step(0.01, {name: value})
-    assert caught.value.status == "discard"
+    assert caught.value.status == "error"
     log = messages(caught.value)
     assert "InputError" in log and name in log, log
     assert_fresh_instance_works(open_plant3d)
@@ -142,7 +142,7 @@ for urdf in {urdfs!r}:
         FmuHarness({fmu!r}, parameters={{"robot.urdf": urdf}}, instance_name="bad")
         raise SystemExit("a bad URDF was accepted: " + urdf)
     except FmuCallError as err:
-        assert err.status in ("error", "fatal"), err.status
+        assert err.status == "error", err.status
 good = FmuHarness({fmu!r}, instance_name="good")
 good.step(0.01)
 assert good.get("grasped")

@@ -21,6 +21,8 @@ RUNS = 200
 SPECS = {
     "DualArmPlant": {"parameter": "base.mass", "values": [100.0, 101.0, 102.5, 99.0], "input": "arm1.tau1",
                      "bad": {"base.mass": -5.0}},
+    "DualArmPlant3D": {"parameter": "object.mass", "values": [50.0, 51.0, 52.5, 49.0], "input": "arm1.tau2",
+                       "bad": {"robot.urdf": "robots/nowhere.urdf"}},
     "CoordinatedController": {"parameter": "gain.kp", "values": [100.0, 90.0, 110.0, 95.0], "input": "xd.vx",
                               "bad": {"gain.kp": -1.0}},
     "ManeuverController": {"parameter": "gain.rest.kr", "values": [1.0, 1.1, 0.9, 1.2], "input": "base.omega",
