@@ -12,7 +12,7 @@ method), it prints:
 - `DualArmPlant3DModel.step` called directly, and its parts: the integrator
   (DOP853 and its right-hand sides: count per step and cost each), the
   projection onto the closed chain, the outputs, the rest (grasp update,
-  input checks); FMI and pythonfmu overhead = FMU step - direct step;
+  input checks); the FMI layer's overhead = FMU step - direct step;
 - one `pin.aba` and one constrained evaluation (`Closure.acceleration`) on the
   same model and state.
 for each integration method asked for (default: both; DOPRI5 is the plant's default).
@@ -72,8 +72,7 @@ class AbaClock:
 
 
 def fmu_step_costs(fmu, values, torques, clock):
-    """Time of each doStep (inputs set before it, outside the timing), s. Instantiated through
-    `system.runtime.Session`, which works around pythonfmu 0.7.0's instantiation and exit bugs."""
+    """Time of each doStep (inputs set before it, outside the timing), s, through `system.runtime.Session`."""
     from system.runtime import default_session
     session = default_session()
     refs = {v.name: v for v in session.model_description(fmu).modelVariables}
@@ -178,7 +177,7 @@ def report(case, nv, fmu_times, parts, aba, constrained):
     line = lambda label, seconds, extra="": print(f"  {label:32s}{us(seconds):8.1f} us {seconds / aba:7.1f} aba{extra}")  # noqa: E731
     print(f"{case}: nv = {nv}, pin.aba = {us(aba):.2f} us (same model, median of samples between the steps)")
     line("FMU doStep (10 ms)", fmu, "   (target <= 40 aba)" if case.endswith("grasped") else "")
-    line("DualArmPlant3DModel.step", med["step"], f"   -> FMI/pythonfmu overhead {us(fmu - med['step']):.1f} us")
+    line("DualArmPlant3DModel.step", med["step"], f"   -> FMI layer overhead {us(fmu - med['step']):.1f} us")
     line("  integrator", med["integrate"], f"   = {med['rhs_count']:.0f} evaluations x {us(med['rhs'] / med['rhs_count']):.1f} us"
          f" + scipy, tangent map, normalization {us(med['integrate'] - med['rhs']):.1f} us")
     line("  projection", med["project"])
