@@ -50,6 +50,9 @@ class Closure:
                                             layout.object_joint, planar_placement(*target), pin.ReferenceFrame.LOCAL)
             self.welds.append(weld)
             self.weld_datas.append(weld.createData())
+        # Python references to the elements (constraintDynamics fills them in place): iterating the
+        # bound std::vector builds a wrapper per element, 1.5 us each.
+        self._weld_datas = tuple(self.weld_datas[i] for i in range(len(self.weld_datas)))
         self._initialized_for = None
 
     def acceleration(self, data, q, v, tau):
@@ -63,14 +66,24 @@ class Closure:
         """World pose (x, y, theta) of each weld target, from the object's coordinates."""
         return tuple(compose_planar(q[self.layout.object], t) for t in self.targets)
 
+    def _pose_errors(self, data, q):
+        """`hand_errors` as 6 floats (dx1, dy1, dth1, dx2, dy2, dth2). Needs frame placements.
+
+        Python floats, not numpy: on 2 x 3 numbers each numpy call costs more than the arithmetic
+        (this runs at every communication step, for the projection and for the residual output).
+        """
+        qs, lay, placements = q.tolist(), self.layout, data.oMf
+        obj, base_theta = qs[lay.object], qs[lay.base][2]
+        errors = []
+        for ee, arm, target in zip(lay.ee_frames, lay.arms, self.targets):
+            x, y, theta = compose_planar(obj, target)
+            hand_x, hand_y, _ = placements[ee].translation.tolist()
+            errors += (hand_x - x, hand_y - y, math.remainder(base_theta + sum(qs[arm]) - theta, math.tau))
+        return errors
+
     def hand_errors(self, data, q):
         """Pose error of each hand against its target, (2, 3): dx, dy in I, dtheta. Needs frame placements."""
-        errors = np.empty((2, 3))
-        base_theta = q[self.layout.base][2]
-        for i, (ee, arm, target) in enumerate(zip(self.layout.ee_frames, self.layout.arms, self.target_poses(q))):
-            hand = data.oMf[ee].translation
-            errors[i] = hand[0] - target[0], hand[1] - target[1], math.remainder(base_theta + q[arm].sum() - target[2], math.tau)
-        return errors
+        return np.array(self._pose_errors(data, q)).reshape(2, 3)
 
     def jacobian(self, data, q):
         """Rows x, y, wz of the rate of `hand_errors`, (6, nv). Needs computeJointJacobians and frame placements.
@@ -91,45 +104,57 @@ class Closure:
 
     def residual(self, data, q):
         """Largest hand error (m, and rad counted as m at 1 m). Needs frame placements."""
-        return float(np.max(np.abs(self.hand_errors(data, q))))
+        return max(map(abs, self._pose_errors(data, q)))
+
+    def _rate_list(self, data, q):
+        """`rates` as 6 floats, from the frame velocities already in `data` (forwardKinematics at (q, v))."""
+        rates, obj, placements = [], q[self.layout.object].tolist(), data.oMf
+        for ee, grip, target in zip(self.layout.ee_frames, self.layout.grip_frames, self.targets):
+            x, y, _ = compose_planar(obj, target)
+            vx_h, vy_h, _, _, _, omega_h = pin.getFrameVelocity(self.model, data, ee, _LWA).vector.tolist()
+            vx_g, vy_g, _, _, _, omega = pin.getFrameVelocity(self.model, data, grip, _LWA).vector.tolist()
+            grip_x, grip_y, _ = placements[grip].translation.tolist()
+            rates += (vx_h - (vx_g - omega * (y - grip_y)), vy_h - (vy_g + omega * (x - grip_x)), omega_h - omega)
+        return rates
 
     def rates(self, data, q, v):
         """The rate of `hand_errors`, (6,), from frame velocities: equal to `jacobian(data, q) @ v`, cheaper."""
         pin.forwardKinematics(self.model, data, q, v)
         pin.updateFramePlacements(self.model, data)
-        rates = np.empty(6)
-        for i, (ee, grip, target) in enumerate(zip(self.layout.ee_frames, self.layout.grip_frames, self.target_poses(q))):
-            hand = pin.getFrameVelocity(self.model, data, ee, _LWA)
-            point = pin.getFrameVelocity(self.model, data, grip, _LWA)
-            p_grip = data.oMf[grip].translation
-            omega = point.angular[2]
-            linear_h, linear_g = hand.linear, point.linear
-            rates[3 * i] = linear_h[0] - (linear_g[0] - omega * (target[1] - p_grip[1]))
-            rates[3 * i + 1] = linear_h[1] - (linear_g[1] + omega * (target[0] - p_grip[0]))
-            rates[3 * i + 2] = hand.angular[2] - omega
-        return rates
+        return np.array(self._rate_list(data, q))
 
     def project(self, data, q, v, iterations=4, threshold=1e-13):
         """Project (q, v) onto the closed chain: Gauss-Newton position steps in the M metric, then velocities.
 
         A correction is applied only while the error exceeds `threshold`
         (m, rad; m/s, rad/s): far below the 1e-9 m the plant promises, and it
-        spares the mass-matrix solves on the many steps that need none.
+        spares the mass-matrix solves on the many steps that need none. Returns
+        (q, v); the very arrays given when neither needed a correction (the
+        usual case after a step: the drift is about 1e-15), so that a caller
+        can keep what it computed at that state. Leaves the frame placements
+        and velocities of the returned state in `data`.
         """
-        q = q.copy()
+        model = self.model
+        pin.forwardKinematics(model, data, q, v)   # placements and velocities: both checks read them
+        pin.updateFramePlacements(model, data)
+        q_in = q
         for _ in range(iterations):
-            pin.framesForwardKinematics(self.model, data, q)
-            error = self.hand_errors(data, q).ravel()
-            if np.max(np.abs(error)) < threshold:
+            error = self._pose_errors(data, q)
+            if max(map(abs, error)) < threshold:
                 break
-            pin.computeJointJacobians(self.model, data, q)
-            q += mass_weighted_correction(self.model, data, q, self.jacobian(data, q), error)
-        rate = self.rates(data, q, v)
-        if np.max(np.abs(rate)) < threshold:
-            return q, v
-        pin.computeJointJacobians(self.model, data, q)
-        pin.updateFramePlacements(self.model, data)
-        return q, v + mass_weighted_correction(self.model, data, q, self.jacobian(data, q), rate)
+            pin.computeJointJacobians(model, data, q)
+            q = q + mass_weighted_correction(model, data, q, self.jacobian(data, q), np.array(error))
+            pin.forwardKinematics(model, data, q, v)
+            pin.updateFramePlacements(model, data)
+        rate = self._rate_list(data, q)
+        if max(map(abs, rate)) < threshold:
+            return (q_in, v) if q is q_in else (q, v)
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        v = v + mass_weighted_correction(model, data, q, self.jacobian(data, q), np.array(rate))
+        pin.forwardKinematics(model, data, q, v)
+        pin.updateFramePlacements(model, data)
+        return q, v
 
     def wrenches(self, data):
         """Wrench (fx, fy, mz) each hand applies to the object, in I, about its grip point, (2, 3).
@@ -138,12 +163,11 @@ class Closure:
         constraint (the hand), in the LOCAL frame of the hand's contact frame;
         the object receives its opposite. Valid after `acceleration`.
         """
+        forces = -data.lambda_c.reshape(2, 2, 3)   # per hand: linear, angular (LOCAL)
         wrenches = np.empty((2, 3))
-        for i, weld_data in enumerate(self.weld_datas):
-            force = -data.lambda_c[6 * i:6 * i + 6]
-            rotation = weld_data.oMc1.rotation
-            wrenches[i, :2] = (rotation[:2, :2] @ force[:2]) + rotation[:2, 2] * force[2]
-            wrenches[i, 2] = rotation[2] @ force[3:]
+        for i, weld_data in enumerate(self._weld_datas):
+            in_world = weld_data.oMc1.rotation @ forces[i].T   # (3, 2): force and moment in I
+            wrenches[i] = in_world[0, 0], in_world[1, 0], in_world[2, 1]
         return wrenches
 
 

@@ -8,6 +8,9 @@ integrator restarts at every communication point because the inputs jump
 there; the step size it last proposed is kept as part of the state, so that a
 restored state continues bit for bit.
 """
+import math
+from operator import itemgetter
+
 import numpy as np
 import pinocchio as pin
 from scipy.integrate import ode
@@ -33,7 +36,12 @@ class DualArmPlantModel:
         self.data = self.model.createData()
         self.nv = self.model.nv
         self.closure = None
+        self._nominal = None
+        self._ode, self._ode_dt, self._tau, self._body_force, self._t_rhs = None, None, None, None, None
+        self._xdot = np.empty(2 * self.nv)
+        self._read_actuation = itemgetter(*ACTUATION)
         self._torque_names = tuple(tuple(f"arm{a}.tau{k}" for k in range(1, self.layout.n_links + 1)) for a in ARMS)
+        self._read_forces = itemgetter("base.fx", "base.fy", "base.tau", *(n for names in self._torque_names for n in names))
         self.x = np.concatenate(self._initial_state())
 
     @classmethod
@@ -60,7 +68,7 @@ class DualArmPlantModel:
     def _solve_closure_ik(self, q):
         """Joint angles of each arm that put its hand on its grip frame; base and object stay as given."""
         q = q.copy()
-        exact = Closure(self.model, self.layout, self.params.object.grips)
+        exact = self._unwelded()
         for i, arm in enumerate(self.layout.arms):
             def residual(q_arm, arm=arm, i=i):
                 q[arm] = q_arm
@@ -88,9 +96,15 @@ class DualArmPlantModel:
         grips = self.params.object.grips
         self.closure = Closure(self.model, self.layout, grips, hand_poses_in_grips(self.data, self.layout, q, grips))
 
+    def _unwelded(self):
+        """The closure with zero offsets (hands exactly on the grip frames), built once: it measures the capture."""
+        if self._nominal is None:
+            self._nominal = Closure(self.model, self.layout, self.params.object.grips)
+        return self._nominal
+
     def within_capture(self, q, v):
         """True when both hands are within the capture tolerances of their grip frames."""
-        nominal = Closure(self.model, self.layout, self.params.object.grips)
+        nominal = self._unwelded()
         pin.computeJointJacobians(self.model, self.data, q)
         pin.updateFramePlacements(self.model, self.data)
         errors = nominal.hand_errors(self.data, q)
@@ -117,14 +131,11 @@ class DualArmPlantModel:
         The base force is given in the base's body frame, so it turns with the base: its components in I
         depend on the attitude `theta` (default: the current one) and are recomputed at every evaluation.
         """
-        f = np.zeros(self.nv)
         theta = self.x[2] if theta is None else theta
         c, s = np.cos(theta), np.sin(theta)
-        fx, fy = signals["base.fx"], signals["base.fy"]
-        f[0], f[1], f[2] = c * fx - s * fy, s * fx + c * fy, signals["base.tau"]
-        for arm, names in zip(self.layout.arms, self._torque_names):
-            f[arm] = [signals[n] for n in names]
-        return f
+        fx, fy, torque, *joints = self._read_forces(signals)
+        # the object's coordinates (last 3) are not actuated
+        return np.array([c * fx - s * fy, s * fx + c * fy, torque, *joints, 0.0, 0.0, 0.0])
 
     def acceleration(self, q, v, tau):
         """Generalized acceleration: constrained dynamics when grasped, ABA otherwise."""
@@ -132,40 +143,80 @@ class DualArmPlantModel:
             return self.closure.acceleration(self.data, q, v, tau)
         return pin.aba(self.model, self.data, q, v, tau)
 
-    def _integrate(self, signals, t, dt):
-        nv = self.nv
-        tau = self.generalized_forces(signals)
+    def _rhs(self, t, x):
+        """dx/dt = (v, a(q, v, tau)) with the held inputs of `_integrate`; notes the time of the evaluation.
+
+        Writes into one buffer (scipy copies the returned values): a new array per evaluation costs more
+        than the copy. The time is kept so that `_integrate` knows whether the last evaluation was the end
+        of the step.
+        """
+        nv, tau, out = self.nv, self._tau, self._xdot
+        if self._body_force is not None:   # the body-frame base force turns with the base within the step
+            fx, fy = self._body_force
+            c, s = np.cos(x[2]), np.sin(x[2])
+            tau[0], tau[1] = c * fx - s * fy, s * fx + c * fy
+        out[:nv] = x[nv:]
+        out[nv:] = self.acceleration(x[:nv], x[nv:], tau)
+        self._t_rhs = t
+        return out
+
+    def _solver(self, dt):
+        """scipy's ode on `_rhs`, made once per step size: building it costs 6 us, resetting it 2 us.
+
+        First try the whole communication step: the code's own estimate starts tiny when the state is at
+        rest (86 evaluations instead of 13 for a resting robot), and a rejected try costs one step.
+        `set_initial_value` resets the integrator completely (work arrays, step size): a reused solver
+        gives the same numbers as a new one.
+        """
+        if self._ode is None or self._ode_dt != dt:
+            cfg = self.params.integrator
+            self._ode = ode(self._rhs).set_integrator(cfg.method.lower(), rtol=cfg.rtol, atol=cfg.atol,
+                                                      nsteps=MAX_INTERNAL_STEPS, first_step=dt)
+            self._ode_dt = dt
+        return self._ode
+
+    def _integrate(self, signals, t, dt, tau=None):
+        """The state at t + dt, and the acceleration there if the integrator's last evaluation was at t + dt.
+
+        DOP853 and DOPRI5 evaluate f at the end point of every step they take (their last stage; "first
+        same as last"), so the acceleration at the end of the communication step, with the inputs held,
+        is already computed: the outputs need it and the grip wrenches the same evaluation leaves in
+        `data`. Returns (x, acceleration or None).
+        """
+        self._tau = self.generalized_forces(signals) if tau is None else tau.copy()
         fx, fy = signals["base.fx"], signals["base.fy"]
-        rotating = fx != 0.0 or fy != 0.0
-
-        def rhs(_t, x):
-            if rotating:   # the body-frame base force turns with the base within the step
-                c, s = np.cos(x[2]), np.sin(x[2])
-                tau[0], tau[1] = c * fx - s * fy, s * fx + c * fy
-            return np.concatenate((x[nv:], self.acceleration(x[:nv], x[nv:], tau)))
-
-        cfg = self.params.integrator
-        # First try the whole communication step: the code's own estimate starts tiny when the state is at
-        # rest (86 evaluations instead of 13 for a resting robot), and a rejected try costs one step.
-        solver = ode(rhs).set_integrator(cfg.method.lower(), rtol=cfg.rtol, atol=cfg.atol, nsteps=MAX_INTERNAL_STEPS,
-                                         first_step=dt)
+        self._body_force = (fx, fy) if (fx != 0.0 or fy != 0.0) else None
+        solver = self._solver(dt)
         solver.set_initial_value(self.x, t)
+        self._t_rhs = None
         x = solver.integrate(t + dt)
         if not solver.successful():
+            cfg = self.params.integrator
             raise IntegrationError(f"{cfg.method} failed between t = {t:.9g} s and {t + dt:.9g} s "
                                    f"(return code {solver.get_return_code()}); reduce the communication step "
                                    f"or loosen integrator.rtol / integrator.atol")
-        return x
+        # The last evaluation is at t + dt only in the step that reaches t + dt and is accepted (a rejected
+        # try is followed by more evaluations before it); the rates compared are the state's own, at no cost.
+        at_end = self._t_rhs == t + dt and self._xdot[:self.nv].tolist() == x[self.nv:].tolist()
+        return x, (self._xdot[self.nv:].copy() if at_end else None)
 
     # ------------------------------------------------------------------ block protocol
     def step(self, signals, t, dt):
-        require_finite(signals, ACTUATION)
+        if not all(map(math.isfinite, self._read_actuation(signals))):
+            require_finite(signals, ACTUATION)   # names the first culprit
         self._update_grasp(bool(signals["grasp"]))
-        x = self._integrate(signals, t, dt)
+        tau = self.generalized_forces(signals)
+        x, acceleration = self._integrate(signals, t, dt, tau)
+        q, v = x[:self.nv], x[self.nv:]
         if self.closure is not None:
-            x = np.concatenate(self.closure.project(self.data, x[:self.nv], x[self.nv:]))
+            q_p, v_p = self.closure.project(self.data, q, v)
+            if q_p is not q or v_p is not v:   # corrected: the dynamics at the end are no longer the ones computed
+                x, acceleration = np.concatenate((q_p, v_p)), None
         self.x = x
-        return plant_outputs(self, self.generalized_forces(signals))
+        if acceleration is None:
+            return plant_outputs(self, self.generalized_forces(signals))
+        wrenches = self.closure.wrenches(self.data) if self.closure is not None else None
+        return plant_outputs(self, None, (acceleration, wrenches), kinematics_done=self.closure is not None)
 
     def outputs(self, signals):
         return plant_outputs(self, self.generalized_forces(signals))

@@ -103,3 +103,42 @@ def gain_loop():
     def text(stop_time=0.5, algorithm="jacobi"):
         return GAIN_LOOP.format(stop_time=stop_time, algorithm=algorithm)
     return text
+
+
+REFERENCE = HERE / "reference"
+
+
+def _read_reference(name):
+    """The reference rows `reference/NAME.csv` (written by reference/record.py), as a structured array."""
+    import numpy as np
+    path = REFERENCE / f"{name}.csv"
+    names = path.read_text().split("\n", 1)[0].split(",")
+    table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {n: table[:, i] for i, n in enumerate(names)}
+
+
+def deviation_from_reference(data, name):
+    """Largest |x - x_ref| / max(1, |x_ref|) over the rows and columns of reference `name`, and where.
+
+    Rows are matched by time (the reference keeps every k-th communication point). The scale
+    max(1, |x_ref|) makes the bound absolute for values below 1 (m, rad, m/s) and relative above
+    (grip wrenches and torques of tens to hundreds of N, N m), where 1e-9 absolute would ask
+    for more digits than a float64 sum of such terms carries.
+    """
+    import numpy as np
+    reference = _read_reference(name)
+    rows = np.searchsorted(data["time"], reference["time"] - 1e-9)
+    assert np.allclose(data["time"][rows], reference["time"], rtol=0, atol=1e-9), f"{name}: times differ"
+    worst = (0.0, None, None)
+    for column, values in reference.items():
+        scaled = np.abs(data[column][rows] - values) / np.maximum(1.0, np.abs(values))
+        k = int(np.argmax(scaled))
+        if scaled[k] > worst[0]:
+            worst = (float(scaled[k]), column, float(reference["time"][k]))
+    return worst
+
+
+@pytest.fixture(scope="session")
+def reference_deviation():
+    """reference_deviation(data, name) -> (largest scaled deviation, column, time) from reference `name`."""
+    return deviation_from_reference

@@ -163,6 +163,15 @@ def test_carrying_keeps_the_joints_locked_and_the_heading_law(runs):
     assert abs(e[0]) > 0.1 and np.max(np.abs(e - predicted)) < 5e-3 * abs(e[0])
 
 
+@pytest.mark.parametrize("case", CASES)
+def test_run_equals_the_reference_run(runs, case, reference_deviation):
+    """Within 1e-9 (absolute below 1, relative above) of the run recorded before the speed work of issue 12
+    (reference/record.py, main 381844b): plant state, grip wrenches, commands, phase every 1 s."""
+    data, _, _ = runs(case)
+    deviation, column, time = reference_deviation(data, f"capture{case}")
+    assert deviation < 1e-9, (column, time, deviation)
+
+
 def test_case_1_writes_plots_animation_and_metrics(runs):
     _, _, out = runs(1)
     for name in ("phases.png", "capture.gif", "results.csv"):

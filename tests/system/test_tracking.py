@@ -41,6 +41,14 @@ def test_paper_run_follows_the_analysis(paper_run):
     assert max(m["final_error_last_1s"].values()) < 1e-3
 
 
+def test_paper_run_equals_the_reference_run(paper_run, reference_deviation):
+    """Within 1e-9 (absolute below 1, relative above) of the run recorded before the speed work of issue 12
+    (reference/record.py, main 381844b): plant state, grip wrenches and torques every 0.1 s."""
+    result, _ = paper_run
+    deviation, column, time = reference_deviation(result.data, "tracking")
+    assert deviation < 1e-9, (column, time, deviation)
+
+
 def test_paper_run_writes_figures_and_summary(paper_run):
     _, out = paper_run
     for name in ("fig2_object_tracking.png", "fig3_spacecraft.png", "fig4_internal_force.png", "fig5_joints.png",
