@@ -18,8 +18,9 @@ A singular configuration (condition number of J_e or J_ce above
 number (an FMU reports it as fmi2Discard with that message), rather than
 failing inside an output read.
 """
-from dataclasses import dataclass
+import math
 from operator import itemgetter
+from typing import NamedTuple
 
 import numpy as np
 
@@ -37,11 +38,11 @@ _INTERNAL = tuple(f"internal{a}.{c}" for a in ARMS for c in ("fx", "fy", "mz"))
 _INTERNAL_CMD = tuple(f"internal_cmd{a}.{c}" for a in ARMS for c in ("fx", "fy", "mz"))
 _COMMAND = ("command.ax", "command.ay", "command.alpha")
 _read_state, _read_wrenches = itemgetter(*STATE), itemgetter(*WRENCHES)
+_read_inputs = itemgetter(*(STATE + WRENCHES + DESIRED))
 _read_object, _read_desired = itemgetter(*(f"object.{c}" for c in _TWIST)), itemgetter(*DESIRED)
 
 
-@dataclass(frozen=True)
-class LawTerms:
+class LawTerms(NamedTuple):
     """What the law needs from the measured state: eqs. (9)-(17) evaluated once per state.
 
     A_c : (2N, 3), B_c : (2N,) of eq. (17), or None when singular; J : (6, 2N) of eq. (12);
@@ -67,7 +68,8 @@ def law_terms(terms, cond_grasp, condition_max):
     nr = terms.J_h.shape[1]
     J_ce = zhao.grasp_matrix(terms.r)
     J_c = zhao.hand_to_object_map(terms.r)
-    J_e = zhao.generalized_jacobian(terms.J_h, zhao.base_velocity_map(terms.P, terms.J_h, J_c))
+    G = zhao.held_momentum_map(terms.P, terms.J_h, J_c)   # shared by eq. (9) and its rate
+    J_e = zhao.generalized_jacobian(terms.J_h, zhao.base_velocity_map(terms.P, terms.J_h, J_c, G))
     J_e_inv, cond_Je = zhao.inverse_and_condition(J_e)
     reduced = zhao.reduced_dynamics(terms.H, terms.n, terms.J_h)
     J_ce_T_pinv, P_N = zhao.force_decomposition(J_ce)
@@ -75,7 +77,7 @@ def law_terms(terms, cond_grasp, condition_max):
         return LawTerms(None, None, reduced.J, P_N, cond_Je, cond_grasp)
     omega_c = terms.v[-1]
     J_c_dot = zhao.hand_to_object_map_rate(terms.r, omega_c, terms.J_h @ terms.v[:nr])
-    J_e_dot_qd = zhao.generalized_jacobian_rate(terms.P, terms.P_dot_v, terms.J_h, terms.J_h_dot_v, J_c, J_c_dot)
+    J_e_dot_qd = zhao.generalized_jacobian_rate(terms.P, terms.P_dot_v, terms.J_h, terms.J_h_dot_v, J_c, J_c_dot, G)
     b_chain = zhao.grasp_matrix_rate(terms.r, omega_c) - J_e_dot_qd
     A_c, B_c = zhao.combined_dynamics(reduced, J_e_inv, J_ce, J_ce_T_pinv, zhao.ObjectDynamics(terms.M_c, terms.C_c),
                                       b_chain)
@@ -98,10 +100,16 @@ class CoordinatedControl:
         self.z = params.z0
         self.F_I_d = np.array(params.F_I_d)
         self.cond_grasp = grasp_condition(params.object)
-        self._cached = (None, None)
+        self._cached, self._sampled = (None, None), (None, None)
         n = self.n_links
         self._torque_names = tuple(f"arm{a}.tau{k}" for a in ARMS for k in range(1, n + 1))
         self._unused = {f"arm{a}.tau{k}": 0.0 for a in ARMS for k in range(n + 1, MAX_LINKS + 1)}
+        self._output_names = self._torque_names + _INTERNAL + _INTERNAL_CMD + _COMMAND
+        joints = [f"arm{a}.{{}}{k}" for a in ARMS for k in range(1, n + 1)]   # in the nominal model's order
+        self._read_q = itemgetter("base.x", "base.y", "base.theta", *(j.format("q") for j in joints),
+                                  "object.x", "object.y", "object.theta")
+        self._read_v = itemgetter("base.vx", "base.vy", "base.omega", *(j.format("qd") for j in joints),
+                                  "object.vx", "object.vy", "object.omega")
 
     @classmethod
     def from_parameters(cls, signals):
@@ -110,11 +118,7 @@ class CoordinatedControl:
     # ------------------------------------------------------------------ evaluation
     def state(self, signals):
         """Generalized coordinates and velocities (q, v) of the nominal model from the measured plant outputs."""
-        n, pack = self.n_links, self.nominal.configuration
-        joints = [[signals[f"arm{a}.{kind}{k}"] for a in ARMS for k in range(1, n + 1)] for kind in ("q", "qd")]
-        base = [signals[f"base.{c}"] for c in _TWIST]
-        obj = [signals[f"object.{c}"] for c in _TWIST]
-        return pack(base[:3], joints[0], obj[:3]), pack(base[3:], joints[1], obj[3:])
+        return np.array(self._read_q(signals)), np.array(self._read_v(signals))
 
     def law(self, signals):
         """`LawTerms` at the measured state, evaluated once per distinct state."""
@@ -140,9 +144,8 @@ class CoordinatedControl:
 
     def commanded_acceleration(self, signals):
         """Servo acceleration of eq. (19) from the desired motion and the measured object motion, (3,)."""
-        X, V = np.reshape(_read_object(signals), (2, 3))
-        X_d, V_d, A_d = np.reshape(_read_desired(signals), (3, 3))
-        return zhao.servo_acceleration(X_d, V_d, A_d, X, V, (self.params.gains.kp, self.params.gains.kv))
+        m = np.array(_read_object(signals) + _read_desired(signals))   # X, V, X_d, V_d, A_d: one array, then views
+        return zhao.servo_acceleration(m[6:9], m[9:12], m[12:15], m[0:3], m[3:6], (self.params.gains.kp, self.params.gains.kv))
 
     def torque(self, law, acceleration):
         """tau = tau_p + tau_i (eq. 18), (2N,); zero when singular."""
@@ -151,30 +154,43 @@ class CoordinatedControl:
         tau_i = zhao.internal_force_torque(law.J, law.P_N, self.F_I_d, self.params.gains.ki, self.z)
         return zhao.position_torque(law.A_c, law.B_c, acceleration) + tau_i
 
+    def _sample(self, signals):
+        """(law, X_c-ddot_cmd, tau_p, F_I): what the outputs take from the inputs alone, once per distinct input.
+
+        The adapter asks for the outputs when an input changed, then `step` asks again after z moved:
+        only the internal-force terms depend on z. tau_p is None when singular.
+        """
+        key = _read_inputs(signals)
+        if self._sampled[0] != key:
+            law = self.law(signals)
+            acceleration = self.commanded_acceleration(signals)
+            tau_p = None if law.singular else zhao.position_torque(law.A_c, law.B_c, acceleration)
+            F_I = law.P_N @ np.array(_read_wrenches(signals))   # internal part of the measured wrenches, eq. (14)
+            self._sampled = (key, (law, acceleration, tau_p, F_I))
+        return self._sampled[1]
+
     # ------------------------------------------------------------------ block protocol
     def outputs(self, signals):
-        law = self.law(signals)
-        acceleration = self.commanded_acceleration(signals)
-        tau = self.torque(law, acceleration)
-        F_I = law.P_N @ np.array(_read_wrenches(signals))
+        law, acceleration, tau_p, F_I = self._sample(signals)
         F_cmd = law.P_N @ (self.F_I_d + self.params.gains.ki * self.z)
-        out = dict(zip(self._torque_names, tau.tolist()), **self._unused)
-        out.update(zip(_INTERNAL, F_I.tolist()))
-        out.update(zip(_INTERNAL_CMD, F_cmd.tolist()))
-        out.update(zip(_COMMAND, acceleration.tolist()))
+        # eq. (20): tau_i = J^T P_N (F_I^d + K_i z) = J^T F_cmd (`zhao.internal_force_torque`, sharing F_cmd)
+        tau = np.zeros(2 * self.n_links) if law.singular else tau_p + law.J.T @ F_cmd
+        out = dict(self._unused)
+        out.update(zip(self._output_names, np.concatenate((tau, F_I, F_cmd, acceleration)).tolist()))
         out["condition.Je"], out["condition.grasp"], out["singular"] = law.cond_Je, law.cond_grasp, law.singular
         return out
 
     def step(self, signals, t, dt):
-        if not np.isfinite(_read_state(signals) + _read_wrenches(signals) + _read_desired(signals)).all():
-            require_finite(signals, STATE + WRENCHES + DESIRED)   # names the first culprit
-        law = self.law(signals)
+        if not math.isfinite(sum(_read_inputs(signals))):
+            require_finite(signals, STATE + WRENCHES + DESIRED)   # names the first culprit (a sum of finite
+            # values may overflow: then none is named and the step goes on)
+        law, _, _, F_I = self._sample(signals)
         if law.singular:
             raise SingularConfiguration(
                 f"condition number of J_e {law.cond_Je:.3g}, of J_ce {law.cond_grasp:.3g}, above condition.max = "
                 f"{self.params.condition_max:g} at t = {t:.9g} s: the arms are at a singular configuration of the "
                 "closed chain")
-        self.z = self.z + dt * zhao.internal_force_error(self.F_I_d, law.P_N, np.array(_read_wrenches(signals)))
+        self.z = self.z + dt * (self.F_I_d - F_I)   # e_f of eq. (20) (`zhao.internal_force_error`, sharing F_I)
         return self.outputs(signals)
 
     def get_state(self):

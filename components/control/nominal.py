@@ -19,7 +19,7 @@ time-derivative terms are exact, never finite differences:
   cross-checks both against `computeCentroidalMap` and
   `computeCentroidalMomentumTimeVariation`.
 """
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -27,11 +27,11 @@ import pinocchio as pin
 from components.dynamics.model import build_model, pack_configuration
 
 _PLANAR_ROWS = [0, 1, 5]                    # x, y, wz of a 6D motion or force
+_TWO_HANDS_PLANAR = np.array([0, 1, 5, 6, 7, 11])   # the same rows of two 6D motions stacked
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
-@dataclass(frozen=True)
-class RigidBodyTerms:
+class RigidBodyTerms(NamedTuple):
     """Rigid-body terms at one state (q, v) of robot and object; nr = 3 + 2N robot coordinates.
 
     H : (nr, nr) robot mass matrix; n : (nr,) robot bias forces; M_c : (3, 3), C_c : (3,) the
@@ -57,7 +57,13 @@ def momentum_about_origin(rows, point):
 
     rows : (3, k) generalized momenta (or their rates) conjugate to a PX -> PY -> RZ chain; point : (x, y) of its axis.
     """
-    return np.vstack((rows[:2], rows[2] + point[0] * rows[1] - point[1] * rows[0]))
+    return moment_transfer(point) @ rows
+
+
+def moment_transfer(point):
+    """The (3, 3) map of (px, py, L_p) to (px, py, L_O), L_O = L_p + x py - y px, for `point` = (x, y) in I."""
+    x, y = float(point[0]), float(point[1])
+    return np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-y, x, 1.0]])
 
 
 class NominalModel:
@@ -75,19 +81,27 @@ class NominalModel:
         return pack_configuration(self.layout, base, q_arms, obj)
 
     def terms(self, q, v):
-        """All `RigidBodyTerms` at (q, v)."""
-        model, data, nr, lay = self.model, self.data, self.nr, self.layout
+        """All `RigidBodyTerms` at (q, v).
+
+        Each numpy call on these small arrays costs 1 to 3 us, more than the arithmetic: the two hands'
+        Jacobians and accelerations are stacked before their planar rows are taken, and each momentum
+        transfer is one (3, 3) product.
+        """
+        model, data, nr, obj = self.model, self.data, self.nr, self.layout.object
         M = pin.crba(model, data, q)
         M = np.where(self._upper, M, M.T)            # crba fills the upper triangle only
         n = pin.rnea(model, data, q, v, self._zero)  # bias forces (rnea leaves data.oMi as it was)
         pin.forwardKinematics(model, data, q, v, self._zero)
         pin.updateFramePlacements(model, data)
-        J_h_dot_v = np.concatenate([pin.getFrameClassicalAcceleration(model, data, ee, _LWA).vector[_PLANAR_ROWS]
-                                    for ee in lay.ee_frames])
+        ee1, ee2 = self.layout.ee_frames
+        J_h_dot_v = np.concatenate((pin.getFrameClassicalAcceleration(model, data, ee1, _LWA).vector,
+                                    pin.getFrameClassicalAcceleration(model, data, ee2, _LWA).vector))
         pin.computeJointJacobians(model, data)       # on the placements just computed
-        J_h = np.vstack([pin.getFrameJacobian(model, data, ee, _LWA)[_PLANAR_ROWS, :nr] for ee in lay.ee_frames])
-        obj = lay.object
-        P = np.hstack((momentum_about_origin(M[:3, :nr], q[:2]), momentum_about_origin(M[obj, obj], q[obj])))
-        P_dot_v = momentum_about_origin(n[:3, None], q[:2]).ravel() + momentum_about_origin(n[obj, None], q[obj]).ravel()
-        r = np.array([data.oMf[g].translation[:2] for g in lay.grip_frames]) - q[obj][:2]
-        return RigidBodyTerms(M[:nr, :nr], n[:nr], M[obj, obj], n[obj], J_h, J_h_dot_v, P, P_dot_v, r, v)
+        J_h = np.concatenate((pin.getFrameJacobian(model, data, ee1, _LWA), pin.getFrameJacobian(model, data, ee2, _LWA)))
+        base, target = moment_transfer(q[:2]), moment_transfer(q[obj])
+        P = np.concatenate((base @ M[:3, :nr], target @ M[obj, obj]), axis=1)
+        P_dot_v = base @ n[:3] + target @ n[obj]
+        placements, (x_c, y_c, _) = data.oMf, q[obj].tolist()
+        r = np.array([placements[g].translation[:2].tolist() for g in self.layout.grip_frames]) - (x_c, y_c)
+        return RigidBodyTerms(M[:nr, :nr], n[:nr], M[obj, obj], n[obj], J_h[_TWO_HANDS_PLANAR, :nr],
+                              J_h_dot_v[_TWO_HANDS_PLANAR], P, P_dot_v, r, v)

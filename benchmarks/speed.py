@@ -1,0 +1,284 @@
+"""Speed of every block against Pinocchio, in aba units, measured side by side in one run (issue 12).
+
+    python benchmarks/speed.py [--repeat 3] [--capture-cases 1,2,3,4]
+
+An aba unit is one `pin.aba` on the tracking plant's model at a grasped state (robot, object, 12
+coordinates), timed in this process between the measurements (best of 200 batches): a ratio to it
+removes most of the machine's speed and load. Every figure is printed in aba units and microseconds.
+
+Each block is measured on the inputs it really sees: the tracking and capture systems are run once
+through the master with every output recorded, and each instance is then replayed alone on its
+recorded inputs (connections of system/systems/*.toml), from its initial state, twice:
+  * model code: the block class called as its FMU adapter calls it (``outputs`` after the inputs
+    change when it has direct feedthrough, then ``step``), no FMI;
+  * through its FMU (fmpy, built from this tree): fmi2SetXXX of its connected inputs, fmi2GetReal of
+    its connected outputs, fmi2DoStep; the difference is the FMI layer's cost (pythonfmu and the
+    adapter), not the model's.
+The median step of the best of `--repeat` replays is printed, with the Pinocchio floor of the model
+code: the Pinocchio calls it cannot avoid, timed alone at the same states. Then the whole systems
+through the master (`system.execution.run`, the systems' own recording): wall time per step and the
+real-time factor. Last, where a tracking step's time goes (cProfile of the monolithic loop).
+"""
+import argparse
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from components.control.coordinated import CoordinatedControl  # noqa: E402
+from components.control.maneuver import ManeuverControl  # noqa: E402
+from components.control.trajectory import ObjectTrajectoryModel  # noqa: E402
+from components.dynamics.plant import DualArmPlantModel  # noqa: E402
+from components.interfaces import plant_parameters  # noqa: E402
+from components.supervisor.machine import PhaseSupervisorModel  # noqa: E402
+from system.execution import run  # noqa: E402
+from system.runtime import Session  # noqa: E402
+from system.scenarios import capture  # noqa: E402
+from system.toml_format import read_toml  # noqa: E402
+
+import floors  # noqa: E402  (benchmarks/floors.py)
+
+BLOCKS = {"DualArmPlant": (DualArmPlantModel, False), "CoordinatedController": (CoordinatedControl, True),
+          "ObjectTrajectory": (ObjectTrajectoryModel, False), "ManeuverController": (ManeuverControl, True),
+          "PhaseSupervisor": (PhaseSupervisorModel, False)}
+TARGETS = {"plant, 10 ms grasped step (tracking motion)": 35, "plant, 10 ms free step with torques": 30,
+           "coordinated controller, one sample": 25, "maneuver controller, one sample": 20,
+           "trajectory, one step": 3, "tracking step through the master (3 FMUs)": 90}
+
+
+class AbaUnit:
+    """pin.aba on the tracking plant's model at a grasped state; `us()` times it now (best of 200 x 50 calls)."""
+
+    def __init__(self):
+        plant = DualArmPlantModel.from_parameters({p.name: p.start for p in plant_parameters()})
+        self.args = (plant.model, plant.model.createData(), plant.x[:plant.nv].copy(), plant.x[plant.nv:].copy(),
+                     np.ones(plant.nv))
+        self.samples = []
+
+    def us(self):
+        best = min(_batch(pin.aba, self.args, 50) for _ in range(200))
+        self.samples.append(best)
+        return best
+
+    @property
+    def value(self):
+        return float(np.median(self.samples))
+
+
+def _batch(function, args, n):
+    started = time.perf_counter()
+    for _ in range(n):
+        function(*args)
+    return 1e6 * (time.perf_counter() - started) / n
+
+
+# ----------------------------------------------------------------------------- recorded inputs
+def recorded_run(description, stop_time=None):
+    """Run `description` through the master with every output recorded; returns the structured data."""
+    return run(description.with_overrides(recorded=[]), stop_time=stop_time).data
+
+
+def input_rows(description, data, instance):
+    """Per communication point, the values the master set on `instance`'s connected inputs."""
+    links = [(c.endConnector, f"{c.startElement}.{c.startConnector}") for c in description.connections
+             if c.endElement == instance]
+    columns = {name: data[source].tolist() for name, source in links}
+    return [{name: values[k] for name, values in columns.items()} for k in range(len(data))]
+
+
+def connected_outputs(description, instance):
+    return sorted({c.startConnector for c in description.connections if c.startElement == instance})
+
+
+def parameters(description, instance):
+    component = next(c for c in description.elements if c.name == instance)
+    return component, dict(component.parameterBindings)
+
+
+# ----------------------------------------------------------------------------- replays
+def replay_model(block, feedthrough, values, rows, h):
+    """Median us of one step of `block` (a block class) replaying `rows`, called as its adapter calls it."""
+    signals = dict(values)
+    model = block.from_parameters(signals)
+    if feedthrough:
+        model.outputs({**signals, **rows[0]})
+    times = np.empty(len(rows) - 1)
+    for k, row in enumerate(rows[:-1]):
+        signals.update(row)
+        started = time.perf_counter()
+        if feedthrough:
+            signals.update(model.outputs(signals))
+        signals.update(model.step(signals, k * h, h))
+        times[k] = time.perf_counter() - started
+    return 1e6 * float(np.median(times)), model
+
+
+def replay_fmu(session, path, instance, bindings, rows, outputs, h):
+    """Median us of one communication step of the FMU `path` alone: set inputs, get outputs, doStep."""
+    slave, _ = session.instantiate(path, instance)
+    variables = {v.name: v for v in session.unpack(path).modelDescription.modelVariables}
+    setters = {"Real": slave.setReal, "Integer": slave.setInteger, "Boolean": slave.setBoolean,
+               "String": slave.setString}
+    slave.setupExperiment(startTime=0.0)
+    for name, value in bindings.items():
+        var = variables[name]
+        setters[var.type]([var.valueReference], [value])   # fmpy encodes strings itself
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    groups = {}
+    for name in rows[0]:
+        groups.setdefault(variables[name].type, []).append(name)
+    refs = {kind: [variables[n].valueReference for n in names] for kind, names in groups.items()}
+    out_refs = [variables[n].valueReference for n in outputs if variables[n].type == "Real"]
+    times = np.empty(len(rows) - 1)
+    for k, row in enumerate(rows[:-1]):
+        started = time.perf_counter()
+        for kind, names in groups.items():
+            setters[kind](refs[kind], [_cast(kind, row[n]) for n in names])
+        slave.getReal(out_refs)
+        slave.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+        times[k] = time.perf_counter() - started
+    slave.terminate()
+    session.release(slave)
+    return 1e6 * float(np.median(times))
+
+
+def _cast(kind, value):
+    return int(round(value)) if kind == "Integer" else bool(value > 0.5) if kind == "Boolean" else value
+
+
+def defaults(path, session):
+    """Start values of the parameters and inputs of an FMU, as the adapter holds them before any call."""
+    values = {}
+    for v in session.unpack(path).modelDescription.modelVariables:
+        if v.causality in ("parameter", "input") and v.start is not None:
+            values[v.name] = {"Real": float, "Integer": int, "Boolean": lambda s: s in ("true", "1", True),
+                              "String": str}[v.type](v.start)
+    return values
+
+
+def pinocchio_cost(block, feedthrough, values, rows, h):
+    """Median us per step spent inside Pinocchio calls while replaying `rows` (benchmarks/floors.py)."""
+    def steps(tick):
+        signals = dict(values)
+        model = block.from_parameters(signals)
+        if feedthrough:
+            model.outputs({**signals, **rows[0]})
+        tick()
+        for k, row in enumerate(rows[:-1]):
+            signals.update(row)
+            if feedthrough:
+                signals.update(model.outputs(signals))
+            signals.update(model.step(signals, k * h, h))
+            tick()
+    return floors.pinocchio_share(steps)
+
+
+# ----------------------------------------------------------------------------- whole systems
+def master_cost(description, stop_time, repeat, session):
+    """Best wall time per step (us) of the master running `description` (its own recording), and the steps."""
+    best = float("inf")
+    for _ in range(repeat):
+        result = run(description, stop_time=stop_time, session=session)
+        best = min(best, result.summary["wall_time"] / result.summary["steps"])
+    return 1e6 * best, result.summary["steps"]
+
+
+def build(folder):
+    subprocess.run([sys.executable, str(ROOT / "build.py"), "--dest", str(folder)], check=True, capture_output=True)
+    for name in ("tracking", "capture"):
+        shutil.copy(ROOT / "system" / "systems" / f"{name}.toml", folder)
+
+
+def machine():
+    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                if line.startswith("model name")), platform.processor())
+    import fmpy
+    import scipy
+    return (f"{cpu}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}; Python {platform.python_version()}, "
+            f"pin {pin.__version__}, numpy {np.__version__}, scipy {scipy.__version__}, fmpy {fmpy.__version__}")
+
+
+def row(label, us, aba, fmu_us=None, floor=None, note=""):
+    target = TARGETS.get(label)
+    text = f"  {label:<46} {us / aba:7.1f} aba {us:8.1f} us"
+    text += f" | FMU {fmu_us / aba:6.1f} aba {fmu_us:8.1f} us" if fmu_us is not None else " |" + " " * 26
+    text += f" | Pinocchio {floor / aba:5.1f} aba" if floor is not None else " |" + " " * 16
+    text += f" | target {target}" if target else ""
+    print(text + (f"  {note}" if note else ""))
+
+
+def instance_row(label, description, data, folder, instance, aba, repeat, session, overrides=None):
+    """Print one block's row: model code, through its FMU, its Pinocchio calls, replaying `instance`'s inputs."""
+    component, bindings = parameters(description, instance)
+    name = Path(component.source).stem
+    block, feedthrough = BLOCKS[name]
+    bindings.update(overrides or {})
+    rows, h = input_rows(description, data, instance), description.baseStepSize
+    values = {**defaults(folder / f"{name}.fmu", session), **bindings}
+    model_us = min(replay_model(block, feedthrough, values, rows, h)[0] for _ in range(repeat))
+    fmu_us = min(replay_fmu(session, folder / f"{name}.fmu", instance, bindings, rows,
+                            connected_outputs(description, instance), h) for _ in range(repeat))
+    floor, calls = pinocchio_cost(block, feedthrough, values, rows, h)
+    row(label, model_us, aba.us(), fmu_us, floor, f"({calls:.0f} Pinocchio calls)" if calls else "")
+
+
+def tracking_rows(folder, aba, repeat, session):
+    description = read_toml(folder / "tracking.toml")
+    data = recorded_run(description)
+    for instance, label, overrides in (
+            ("plant", "plant, 10 ms grasped step (tracking motion)", None),
+            ("plant", "plant, 10 ms free step with torques", {"grasped0": False, "grasp": False}),   # released
+            ("controller", "coordinated controller, one sample", None), ("trajectory", "trajectory, one step", None)):
+        instance_row(label, description, data, folder, instance, aba, repeat, session, overrides)
+    master_us, steps = master_cost(description, None, repeat, session)
+    row("tracking step through the master (3 FMUs)", master_us, aba.us(),
+        note=f"= {description.baseStepSize * 1e6 / master_us:.1f} x real time ({steps} steps, the system's recording)")
+
+
+def capture_rows(folder, aba, repeat, session, cases):
+    system = read_toml(folder / "capture.toml")
+    case1 = system.with_overrides(capture.variants[1]["parameters"])
+    data = recorded_run(case1, capture.variants[1]["stop_time"])
+    for instance, label in (("controller", "maneuver controller, one sample"),
+                            ("supervisor", "phase supervisor, one step (capture)")):
+        instance_row(label, case1, data, folder, instance, aba, 1, session)
+    for case in cases:
+        variant = capture.variants[case]
+        us, steps = master_cost(system.with_overrides(variant["parameters"]), variant["stop_time"], 1, session)
+        row(f"capture --case {case} through the master", us, aba.us(),
+            note=f"= {system.baseStepSize * 1e6 / us:.1f} x real time ({steps} steps; target 20 x)")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3, help="replays and master runs per figure (best taken)")
+    parser.add_argument("--capture-cases", default="1,2,3,4", help="capture cases run through the master")
+    args = parser.parse_args(argv)
+    cases = [int(c) for c in args.capture_cases.split(",") if c]
+    aba, session = AbaUnit(), Session()
+    print(machine())
+    print(f"aba unit: pin.aba on the tracking plant's model, {aba.us():.2f} us now (median of the run below)")
+    print(f"  {'':<46} {'model code':>20} | {'through its FMU':>24} | {'its Pinocchio calls':>16}")
+    with tempfile.TemporaryDirectory(prefix="speed_") as tmp:
+        folder = Path(tmp)
+        build(folder)
+        tracking_rows(folder, aba, args.repeat, session)
+        capture_rows(folder, aba, args.repeat, session, cases)
+        session.close()
+    print(f"aba unit over the run: median {aba.value:.2f} us, range {min(aba.samples):.2f} to {max(aba.samples):.2f} us")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
