@@ -29,6 +29,8 @@ obeys dtheta_0'' + Kr dtheta_0' + Kp dtheta_0 = 0. Wang holds the "base-centroid
 (sec. 4.2 text), so the heading turns about the centroid: the swept domain Gamma of
 sec. 4.1, drawn about the centroid, then contains the robot throughout the turn.
 """
+from operator import itemgetter
+
 import numpy as np
 import pinocchio as pin
 
@@ -36,8 +38,8 @@ from components.dynamics.closure import Closure, hand_poses_in_grips
 from components.dynamics.model import build_model, pack_configuration
 from components.dynamics.parameters import PlantParameters, default_signals
 from components.errors import ConfigurationError, InputError, require_finite
-from components.interfaces import (ARMS, MANEUVERS, MAX_LINKS, held_object_inputs, maneuver_command, maneuver_gains,
-                                   robot_state_inputs)
+from components.interfaces import (ARMS, MANEUVERS, MAX_LINKS, held_object_inputs, maneuver_command,
+                                   maneuver_controller_inputs, maneuver_gains, robot_state_inputs)
 
 REST, HEADING, TRANSLATION, JOINTS = 0, 1, 2, 3
 MEASUREMENTS = tuple(p.name for p in robot_state_inputs())
@@ -126,6 +128,12 @@ class ManeuverControl:
         n = self.layout.n_links
         self.q_names = tuple(f"arm{a}.q{k}" for a in ARMS for k in range(1, n + 1))
         self.robot = slice(0, 3 + 2 * n)   # the object body of the model is not coupled: M is block diagonal
+        self._torque_names = ("base.fx", "base.fy", "base.tau") + tuple(
+            f"arm{a}.tau{k}" for a in ARMS for k in range(1, n + 1))   # in the order of u
+        self._absent = {f"arm{a}.tau{k}": 0.0 for a in ARMS for k in range(n + 1, MAX_LINKS + 1)}
+        self._closure = None                # the held chain, re-welded at every sample (`_held_forces`)
+        self._read_inputs = itemgetter(*(p.name for p in maneuver_controller_inputs()))
+        self._last = (None, None)           # (input values, outputs) of the last evaluation
 
     @classmethod
     def from_parameters(cls, signals):
@@ -157,8 +165,12 @@ class ManeuverControl:
         """Wang's law on the closed chain: the object welded to the hands where they hold it now."""
         pin.framesForwardKinematics(self.model, self.data, q)
         grips = self.params.object.grips
-        closure = Closure(self.model, self.layout, grips, hand_poses_in_grips(self.data, self.layout, q, grips))
-        return held_object_forces(closure, self.data, q, v, qdd, self.robot)
+        offsets = hand_poses_in_grips(self.data, self.layout, q, grips)
+        if self._closure is None:
+            self._closure = Closure(self.model, self.layout, grips, offsets)
+        else:
+            self._closure.retarget(offsets)
+        return held_object_forces(self._closure, self.data, q, v, qdd, self.robot)
 
     def _setpoints(self, s):
         base = [s["setpoint.base.x"], s["setpoint.base.y"], s["setpoint.base.theta"]]
@@ -198,13 +210,18 @@ class ManeuverControl:
         return computed_torque(H[r, r], bias[r], qdd[r]), q
 
     def outputs(self, signals):
+        """The torques and forces at these inputs; the law is stateless, so one evaluation serves until they change
+        (the adapter asks once when the inputs change and `step` asks again at the same inputs)."""
+        key = self._read_inputs(signals)
+        if self._last[0] != key:
+            self._last = (key, self._evaluate(signals))
+        return self._last[1]
+
+    def _evaluate(self, signals):
         u, q = self.torques(signals)
         fx, fy = body_force(u[0:2], q[2])
-        out = {"base.fx": float(fx), "base.fy": float(fy), "base.tau": float(u[2])}
-        n = self.layout.n_links
-        for i, a in enumerate(ARMS):
-            for k in range(1, MAX_LINKS + 1):
-                out[f"arm{a}.tau{k}"] = float(u[3 + i * n + k - 1]) if k <= n else 0.0
+        out = dict(self._absent)
+        out.update(zip(self._torque_names, [float(fx), float(fy)] + u[2:].tolist()))
         return out
 
     def step(self, signals, t, dt):

@@ -40,7 +40,7 @@ class Closure:
 
     def __init__(self, model, layout, grips, offsets=NO_OFFSET):
         """grips : (x, y, theta) of each grip frame in the object frame; offsets : each hand's pose in its grip frame."""
-        self.model, self.layout, self.offsets = model, layout, tuple(tuple(o) for o in offsets)
+        self.model, self.layout, self.grips, self.offsets = model, layout, tuple(grips), tuple(tuple(o) for o in offsets)
         self.targets = tuple(compose_planar(g, o) for g, o in zip(grips, self.offsets))  # in the object frame
         self.welds = pin.StdVec_RigidConstraintModel()
         self.weld_datas = pin.StdVec_RigidConstraintData()
@@ -54,6 +54,18 @@ class Closure:
         # bound std::vector builds a wrapper per element, 1.5 us each.
         self._weld_datas = tuple(self.weld_datas[i] for i in range(len(self.weld_datas)))
         self._initialized_for = None
+
+    def retarget(self, offsets):
+        """Weld the hands at new `offsets` (each hand's pose in its grip frame), in place.
+
+        The same constraint objects with their second placement moved: the accelerations equal those
+        of a new `Closure(model, layout, grips, offsets)` to the last bit, without the 20 us of building
+        one (a controller re-welds its nominal chain where the hands are at every sample).
+        """
+        self.offsets = tuple(tuple(o) for o in offsets)
+        self.targets = tuple(compose_planar(g, o) for g, o in zip(self.grips, self.offsets))
+        for weld, target in zip(self.welds, self.targets):
+            weld.joint2_placement = planar_placement(*target)
 
     def acceleration(self, data, q, v, tau):
         """Generalized acceleration of the closed chain (fills data.lambda_c)."""

@@ -7,7 +7,7 @@ each approximation is bounded and returned with it.
 """
 from dataclasses import dataclass
 from functools import lru_cache
-from math import ceil, cos, pi
+from math import ceil, cos, pi, sin
 
 import numpy as np
 import shapely
@@ -48,9 +48,27 @@ def sound_buffer(geom, d):
 
 def joint_points_B(geometry, q, arm):
     """Joint positions p_B of `arm`: (N + 1, 2), shoulder first, tip last, in the body frame."""
-    phi = np.cumsum(q[arm - 1])
-    steps = np.array(geometry.lengths[arm - 1])[:, None] * np.column_stack((np.cos(phi), np.sin(phi)))
-    return np.vstack((geometry.mounts[arm - 1], geometry.mounts[arm - 1] + np.cumsum(steps, axis=0)))
+    return np.array(_joint_points_list(geometry, q, arm))
+
+
+def _joint_points_list(geometry, q, arm):
+    """`joint_points_B` as a list of (x, y) floats: a few links, where each numpy call costs more than its sum."""
+    (x0, y0), phi, dx, dy = geometry.mounts[arm - 1], 0.0, 0.0, 0.0
+    points = [(x0, y0)]
+    for angle, length in zip(q[arm - 1], geometry.lengths[arm - 1]):
+        phi += angle
+        dx, dy = dx + length * cos(phi), dy + length * sin(phi)
+        points.append((x0 + dx, y0 + dy))
+    return points
+
+
+def _robot_points(geometry, state):
+    """Base rectangle corners (4) and each arm's joint points (N + 1 each), all in I, in one transform: (k, 2)."""
+    x0, y0, x1, y1 = geometry.rect_bounds
+    points = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+    for a in ARMS:
+        points += _joint_points_list(geometry, state.q, a)
+    return to_inertial(points, state.x, state.y, state.theta)
 
 
 def _member(geometry, segment):
@@ -63,13 +81,12 @@ def _member(geometry, segment):
 
 def robot_pieces(geometry, state):
     """Sigma_R(Omega, r_co) as its convex members in I: the base rectangle, then each link in order."""
-    x0, y0, x1, y1 = geometry.rect_bounds
-    base = Polygon(to_inertial([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], state.x, state.y, state.theta))
-    pieces = [Piece("base", sound_buffer(base, geometry.clearance))]
-    for a in ARMS:
-        p = to_inertial(joint_points_B(geometry, state.q, a), state.x, state.y, state.theta)
-        pieces += [Piece(f"arm{a}.link{k}", _member(geometry, LineString(p[k - 1:k + 1])))
-                   for k in range(1, len(p))]
+    points, n = _robot_points(geometry, state), geometry.n_links
+    pieces = [Piece("base", sound_buffer(Polygon(points[:4]), geometry.clearance))]
+    for i, a in enumerate(ARMS):
+        p = points[4 + i * (n + 1):4 + (i + 1) * (n + 1)]
+        links = shapely.linestrings(np.stack((p[:-1], p[1:]), axis=1))   # every link of the arm in one call
+        pieces += [Piece(f"arm{a}.link{k}", _member(geometry, link)) for k, link in enumerate(links, start=1)]
     return tuple(pieces)
 
 
@@ -85,13 +102,19 @@ def robot_hull(geometry, state):
 
 def end_effectors(geometry, state):
     """p_E^i, the tips of the last links, in I: (2, 2)."""
-    return np.array([to_inertial(joint_points_B(geometry, state.q, a)[-1:], state.x, state.y, state.theta)[0]
-                     for a in ARMS])
+    tips = [_joint_points_list(geometry, state.q, a)[-1] for a in ARMS]
+    return to_inertial(tips, state.x, state.y, state.theta)
 
 
 def object_polygon(obj, pose):
     """Sigma_O in I: co(outline) placed at pose (x, y, theta); Wang uses co(Sigma_O) if it is not convex."""
-    return MultiPoint(to_inertial(obj.outline, *pose)).convex_hull
+    return Polygon(to_inertial(_hull_vertices(obj.outline), *pose))
+
+
+@lru_cache(maxsize=64)
+def _hull_vertices(outline):
+    """The vertices of co(outline) in the object frame: a rigid motion maps the hull onto the hull (made once)."""
+    return tuple(MultiPoint(outline).convex_hull.exterior.coords)[:-1]
 
 
 def grip_points(obj, pose):
@@ -111,7 +134,7 @@ def distance(a, b):
 
 def robot_object_distance(geometry, state, object_geom):
     """Exact distance between the robot's domain Sigma_R and the object polygon."""
-    return min(distance(p.geom, object_geom) for p in robot_pieces(geometry, state))
+    return float(shapely.distance([p.geom for p in robot_pieces(geometry, state)], object_geom).min())
 
 
 def _arc(center, radius, lo, hi):

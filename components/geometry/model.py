@@ -5,7 +5,9 @@ centroid; every angle is counter-clockwise about z in rad; joint angles are
 relative (q1 against the base, q_k against link k-1). The absolute angle of
 link k of an arm in B is q1 + ... + qk; in I add the base attitude theta.
 """
+import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -74,6 +76,13 @@ class RobotGeometry:
         return (cx - self.width / 2, cy - self.height / 2, cx + self.width / 2, cy + self.height / 2)
 
 
+@lru_cache(maxsize=None)
+def _state_names(n_links):
+    """The measured names `RobotState.from_signals` reads, and the joint names per arm (made once per n_links)."""
+    joints = tuple(tuple(f"arm{a}.q{k}" for k in range(1, n_links + 1)) for a in ARMS)
+    return ("base.x", "base.y", "base.theta") + sum(joints, ()), joints
+
+
 @dataclass(frozen=True)
 class RobotState:
     """Base pose X_IB = (x, y, theta) in I and relative joint angles q[arm][joint] (rad)."""
@@ -85,11 +94,11 @@ class RobotState:
     @classmethod
     def from_signals(cls, s, n_links):
         """Read plant outputs `base.x`, `base.y`, `base.theta`, `arm{a}.q{k}`."""
-        names = ["base.x", "base.y", "base.theta"] + [f"arm{a}.q{k}" for a in ARMS for k in range(1, n_links + 1)]
+        names, joints = _state_names(n_links)
         for name in names:
-            if not np.isfinite(s[name]):
+            if not math.isfinite(s[name]):
                 raise InputError(f"input {name} is not finite: {s[name]!r}")
-        q = tuple(tuple(float(s[f"arm{a}.q{k}"]) for k in range(1, n_links + 1)) for a in ARMS)
+        q = tuple(tuple(float(s[name]) for name in arm) for arm in joints)
         return cls(float(s["base.x"]), float(s["base.y"]), float(s["base.theta"]), q)
 
     def with_q(self, q):
@@ -138,7 +147,7 @@ def _require_positive(name, value):
 
 def rotation(theta):
     """R(theta), the (2, 2) rotation matrix taking body coordinates to I."""
-    c, s = np.cos(theta), np.sin(theta)
+    c, s = math.cos(theta), math.sin(theta)
     return np.array([[c, -s], [s, c]])
 
 
