@@ -146,27 +146,37 @@ class Closure:
         can keep what it computed at that state. Leaves the frame placements
         and velocities of the returned state in `data`.
         """
+        return self.project_state(data, q, v, iterations, threshold)[:2]
+
+    def project_state(self, data, q, v, iterations=4, threshold=1e-13):
+        """`project`, and the `residual` at the state it returns: (q, v, residual).
+
+        The position check has computed the hand errors there (unless the last Gauss-Newton step
+        used up the iterations): the residual output costs nothing more.
+        """
         model = self.model
         pin.forwardKinematics(model, data, q, v)   # placements and velocities: both checks read them
         pin.updateFramePlacements(model, data)
-        q_in = q
         for _ in range(iterations):
             error = self._pose_errors(data, q)
-            if max(map(abs, error)) < threshold:
+            residual = max(map(abs, error))
+            if residual < threshold:
                 break
             pin.computeJointJacobians(model, data, q)
             q = q + mass_weighted_correction(model, data, q, self.jacobian(data, q), np.array(error))
             pin.forwardKinematics(model, data, q, v)
             pin.updateFramePlacements(model, data)
+        else:
+            residual = self.residual(data, q)
         rate = self._rate_list(data, q)
         if max(map(abs, rate)) < threshold:
-            return (q_in, v) if q is q_in else (q, v)
+            return q, v, residual
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         v = v + mass_weighted_correction(model, data, q, self.jacobian(data, q), np.array(rate))
         pin.forwardKinematics(model, data, q, v)
         pin.updateFramePlacements(model, data)
-        return q, v
+        return q, v, residual
 
     def wrenches(self, data):
         """Wrench (fx, fy, mz) each hand applies to the object, in I, about its grip point, (2, 3).

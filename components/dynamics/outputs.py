@@ -54,13 +54,14 @@ def end_effector_values(model, data, layout, state):
     return values
 
 
-def plant_outputs(plant, tau, dynamics=None, kinematics_done=False):
+def plant_outputs(plant, tau, dynamics=None, kinematics_done=False, residual=None):
     """All outputs at the plant's current state, with generalized forces `tau` (the held inputs).
 
     dynamics : (acceleration (nv,), wrenches (2, 3)) at this state and `tau`, when the caller has them
     (the integrator's last evaluation is at the end of the step); computed here otherwise.
     kinematics_done : True when `plant.data` already holds forwardKinematics(q, v) with frame placements
     at this state (`Closure.project` leaves them there).
+    residual : `Closure.residual` at this state, when the caller has it (`Closure.project_state`).
     """
     model, data, lay = plant.model, plant.data, plant.layout
     q, v = plant.x[:plant.nv], plant.x[plant.nv:]
@@ -78,7 +79,8 @@ def plant_outputs(plant, tau, dynamics=None, kinematics_done=False):
     values += acceleration[lay.object].tolist()
     values += total_momentum(model, data, q, v)
     values += (float(pin.computeKineticEnergy(model, data, q, v)),
-               plant.closure.residual(data, q) if plant.grasped else 0.0, plant.grasped)
+               (plant.closure.residual(data, q) if residual is None else residual) if plant.grasped else 0.0,
+               plant.grasped)
     out = dict(absent)
     out.update(zip(names, values))
     return out

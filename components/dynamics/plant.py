@@ -202,21 +202,25 @@ class DualArmPlantModel:
 
     # ------------------------------------------------------------------ block protocol
     def step(self, signals, t, dt):
-        if not all(map(math.isfinite, self._read_actuation(signals))):
-            require_finite(signals, ACTUATION)   # names the first culprit
+        if not math.isfinite(sum(self._read_actuation(signals))):
+            require_finite(signals, ACTUATION)   # names the first culprit (a sum of finite values may overflow:
+            # then none is named and the step goes on)
         self._update_grasp(bool(signals["grasp"]))
-        tau = self.generalized_forces(signals)
-        x, acceleration = self._integrate(signals, t, dt, tau)
+        x, acceleration = self._integrate(signals, t, dt)
+        if self.closure is None:
+            self.x = x
+            return plant_outputs(self, None, (acceleration, None)) if acceleration is not None else self.outputs(signals)
         q, v = x[:self.nv], x[self.nv:]
-        if self.closure is not None:
-            q_p, v_p = self.closure.project(self.data, q, v)
-            if q_p is not q or v_p is not v:   # corrected: the dynamics at the end are no longer the ones computed
-                x, acceleration = np.concatenate((q_p, v_p)), None
+        q_p, v_p, residual = self.closure.project_state(self.data, q, v)
+        if q_p is not q or v_p is not v:   # corrected: the dynamics at the end are no longer the ones computed
+            self.x = np.concatenate((q_p, v_p))
+            return self.outputs(signals)
         self.x = x
         if acceleration is None:
-            return plant_outputs(self, self.generalized_forces(signals))
-        wrenches = self.closure.wrenches(self.data) if self.closure is not None else None
-        return plant_outputs(self, None, (acceleration, wrenches), kinematics_done=self.closure is not None)
+            return self.outputs(signals)
+        # the integrator's last constraintDynamics call was at this state: lambda_c in data is this state's
+        return plant_outputs(self, None, (acceleration, self.closure.wrenches(self.data)), kinematics_done=True,
+                             residual=residual)
 
     def outputs(self, signals):
         return plant_outputs(self, self.generalized_forces(signals))

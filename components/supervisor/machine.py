@@ -19,6 +19,8 @@ damped to zero), a warning that says why. The block is not direct feedthrough: e
 step reads the measurements at its start and sets the outputs for the next interval.
 """
 
+from functools import lru_cache
+
 import numpy as np
 
 from components.errors import ConfigurationError, require_finite
@@ -33,6 +35,14 @@ REST, HEADING, TRANSLATION, JOINTS = 0, 1, 2, 3
 NOT_STARTED, ALIGNMENT, ACQUISITION, TASK, DONE, ABORTED = 0, 1, 2, 3, 4, -1
 SETTINGS = ("tol.position", "tol.angle", "tol.speed", "tol.rate", "tol.still", "backaway.distance",
             "clearance.eps_A", "clearance.eps_bar")
+
+
+@lru_cache(maxsize=None)
+def _setpoint_names(n):
+    """Set-point output names in the order of `sp` (base pose, arm 1, arm 2), and the absent joints' zeros."""
+    names = ("setpoint.base.x", "setpoint.base.y", "setpoint.base.theta") + tuple(
+        f"setpoint.arm{a}.q{k}" for a in ARMS for k in range(1, n + 1))
+    return names, {f"setpoint.arm{a}.q{k}": 0.0 for a in ARMS for k in range(n + 1, MAX_LINKS + 1)}
 
 
 def _maneuver(phase, kind, target, label, until="settled", grasp=False):
@@ -219,10 +229,9 @@ class PhaseSupervisorModel:
         out = {"phase": self.phase, "maneuver": active, "grasp": bool(self.grasp), "retreat.case": self.case,
                "plan.step": self.step_index}
         sp = self.sp if self.sp is not None else [0.0] * (3 + 2 * self.n)
-        out.update({"setpoint.base.x": sp[0], "setpoint.base.y": sp[1], "setpoint.base.theta": sp[2]})
-        for i, a in enumerate(ARMS):
-            for k in range(1, MAX_LINKS + 1):
-                out[f"setpoint.arm{a}.q{k}"] = float(sp[3 + i * self.n + k - 1]) if k <= self.n else 0.0
+        names, absent = _setpoint_names(self.n)
+        out.update(absent)
+        out.update(zip(names, map(float, sp)))
         out.update(self.diagnostics)
         return out
 
