@@ -49,6 +49,19 @@ def test_paper_run_equals_the_reference_run(paper_run, reference_deviation):
     assert deviation < 1e-9, (column, time, deviation)
 
 
+def test_paper_run_is_as_accurate_as_a_run_at_tolerance_1e_13(description, paper_run, reference_deviation):
+    """The plant integrated at rtol = 1e-13, atol = 1e-15 (the tight reference of issue 12) lands within 1e-9 of
+    the recorded tight run and of the run at the default tolerances: DOP853 takes each 10 ms step whole at
+    both (its error estimate is below 1e-13 already), so a change of integration must keep this to pass."""
+    tight = run(description.with_overrides({"plant.integrator.rtol": 1e-13, "plant.integrator.atol": 1e-15}))
+    assert reference_deviation(tight.data, "tracking_tight")[0] < 1e-9
+    result, _ = paper_run
+    columns = [n for n in tight.data.dtype.names if n.startswith("plant.")]
+    worst = max(float(np.max(np.abs(result.data[n] - tight.data[n]) / np.maximum(1.0, np.abs(tight.data[n]))))
+                for n in columns)
+    assert worst < 1e-9, worst
+
+
 def test_paper_run_writes_figures_and_summary(paper_run):
     _, out = paper_run
     for name in ("fig2_object_tracking.png", "fig3_spacecraft.png", "fig4_internal_force.png", "fig5_joints.png",
