@@ -7,6 +7,7 @@ floor the Python around Pinocchio cannot go below without fewer or cheaper Pinoc
 """
 import importlib
 import time
+from contextlib import contextmanager
 
 import numpy as np
 import pinocchio
@@ -35,20 +36,26 @@ class _TimedPinocchio:
         return self._cache[name]
 
 
-def pinocchio_share(run_steps):
-    """(median us in Pinocchio per step, median calls per step) of the steps `run_steps(tick)` makes."""
+@contextmanager
+def timed_pinocchio():
+    """The model code's `pin` replaced by a timing proxy (yielded: `.seconds`, `.calls`), restored after."""
     proxy, modules = _TimedPinocchio(), [importlib.import_module(m) for m in MODULES]
-    per_step, last = [], [0.0, 0]
-
-    def tick():
-        per_step.append((proxy.seconds - last[0], proxy.calls - last[1]))
-        last[:] = proxy.seconds, proxy.calls
     for module in modules:
         module.pin = proxy
     try:
-        run_steps(tick)
+        yield proxy
     finally:
         for module in modules:
             module.pin = pinocchio
+
+
+def pinocchio_share(run_steps):
+    """(median us in Pinocchio per step, median calls per step) of the steps `run_steps(tick)` makes."""
+    per_step, last = [], [0.0, 0]
+    with timed_pinocchio() as proxy:
+        def tick():
+            per_step.append((proxy.seconds - last[0], proxy.calls - last[1]))
+            last[:] = proxy.seconds, proxy.calls
+        run_steps(tick)
     seconds, calls = np.array(per_step).T
     return 1e6 * float(np.median(seconds)), float(np.median(calls))

@@ -8,11 +8,13 @@ plant, both driven by random joint torques held over each step:
 - `DualArmPlantModel.step` called directly, and its breakdown: the integrator
   (`_integrate`: scipy's DOP853 plus the right-hand sides), the right-hand-side
   evaluations (count per step, cost each), the projection onto the closed
-  chain, the outputs, the rest (grasp update, input checks); the FMI and
+  chain (with the residual), the outputs (from the integrator's last
+  evaluation), the rest (grasp update, input checks, forces); the FMI and
   pythonfmu overhead is the FMU step minus the direct step;
 - one constrained dynamics evaluation (`Closure.acceleration`) and its ratio
   to `pin.aba` on the same model and state.
-Target (issue 2): a 10 ms grasped step under 300 us.
+Target (issue 2): a 10 ms grasped step under 300 us. benchmarks/speed.py gives every block of
+issue 12 in aba units, on the inputs of the tracking and capture runs.
 """
 import argparse
 import ctypes
@@ -109,15 +111,19 @@ def direct_breakdown(values, torques):
     signals = model_signals(values)
     a, b = DualArmPlantModel.from_parameters(signals), DualArmPlantModel.from_parameters(signals)
     calls = {"rhs": 0, "time": 0.0}
-    acceleration = b.acceleration
+    dynamics = b._dynamics
 
-    def counted(q, v, tau):
-        calls["rhs"] += 1
-        started = time.perf_counter()
-        result = acceleration(q, v, tau)
-        calls["time"] += time.perf_counter() - started
-        return result
-    b.acceleration = counted
+    def counting():   # the right-hand side's acceleration, counted and timed
+        acceleration = dynamics()
+
+        def counted(q, v, tau):
+            calls["rhs"] += 1
+            started = time.perf_counter()
+            result = acceleration(q, v, tau)
+            calls["time"] += time.perf_counter() - started
+            return result
+        return counted
+    b._dynamics = counting
     parts = {"step": [], "integrate": [], "rhs": [], "project": [], "outputs": []}
     rhs_counts = []
     for k, tau in enumerate(torques):
@@ -131,19 +137,24 @@ def direct_breakdown(values, torques):
         forces = b.generalized_forces(signals)
         calls["rhs"], calls["time"] = 0, 0.0
         started = time.perf_counter()
-        x = b._integrate(signals, k * H, H)
+        x, end_acceleration = b._integrate(signals, k * H, H)
         parts["integrate"].append(time.perf_counter() - started)
         rhs_counts.append(calls["rhs"])
         parts["rhs"].append(calls["time"])
+        residual = None
         if b.closure is not None:
             started = time.perf_counter()
-            b.closure.project(b.data, x[:b.nv], x[b.nv:])
+            _, _, residual = b.closure.project_state(b.data, x[:b.nv], x[b.nv:])
             parts["project"].append(time.perf_counter() - started)
-        b.x = a.x.copy()
+        b.x = x   # as the step does when the projection changed nothing (a's state, bit for bit)
         started = time.perf_counter()
-        plant_outputs(b, forces)
+        if end_acceleration is None:   # the last evaluation was not at the end: computed again
+            plant_outputs(b, forces)
+        else:   # as DualArmPlantModel.step: the integrator's last evaluation and the projection's kinematics
+            wrenches = b.closure.wrenches(b.data) if b.closure is not None else None
+            plant_outputs(b, None, (end_acceleration, wrenches), b.closure is not None, residual)
         parts["outputs"].append(time.perf_counter() - started)
-    b.acceleration = acceleration
+    b._dynamics = dynamics
     return {k: 1e6 * float(np.median(v)) if v else 0.0 for k, v in parts.items()}, float(np.mean(rhs_counts)), b
 
 

@@ -260,6 +260,52 @@ def capture_rows(folder, aba, repeat, session, cases):
             note=f"= {system.baseStepSize * 1e6 / us:.1f} x real time ({steps} steps; target 20 x)")
 
 
+def _kind(file, name):
+    """The kind of a cProfile entry: Pinocchio, numpy, scipy, the model code's Python, other Python."""
+    text = f"{file} {name}"
+    if file.endswith("floors.py") and name == "timed":   # a Pinocchio call (Boost.Python: cProfile sees no C call)
+        return "Pinocchio calls"
+    for kind in ("numpy", "scipy"):
+        if kind in text:
+            return {"numpy": "numpy calls", "scipy": "scipy (DOP853, LAPACK)"}[kind]
+    return "model code's Python (components/)" if "components" in file else "other Python (dicts, builtins, loop)"
+
+
+def profile_tracking(aba, repeat):
+    """Where one tracking step of the model code goes (monolithic loop, no FMI): its Pinocchio calls timed inside
+    the calls, and cProfile's shares (cProfile slows Python-level calls more than C ones: shares, not times)."""
+    import cProfile
+    import pstats
+    from tracking import monolithic   # benchmarks/tracking.py: plant, controller, trajectory in one loop
+    per_step = min(monolithic(10.0, 0.01)[0] for _ in range(repeat)) / 1000 * 1e6
+    with floors.timed_pinocchio() as proxy:   # each Pinocchio call in a Python wrapper that cProfile sees
+        started = time.perf_counter()
+        monolithic(10.0, 0.01)
+        wrapped = (time.perf_counter() - started) / 1000 * 1e6
+        in_pinocchio, calls = proxy.seconds / 1000 * 1e6, proxy.calls / 1000
+        profile = cProfile.Profile()
+        profile.enable()
+        monolithic(10.0, 0.01)
+        profile.disable()
+    unit = aba.us()
+    print(f"one tracking step of the model code (monolithic loop, 1000 steps): {per_step:.1f} us = "
+          f"{per_step / unit:.1f} aba; inside Pinocchio {in_pinocchio:.1f} us = {in_pinocchio / unit:.1f} aba "
+          f"({calls:.0f} calls; the timing wrappers add {wrapped - per_step:.1f} us)")
+    kinds, entries = {}, []
+    for (file, line, name), (_, n, tottime, _, _) in pstats.Stats(profile).stats.items():
+        kind = _kind(file, name)
+        kinds[kind] = kinds.get(kind, 0.0) + tottime
+        label = "Pinocchio calls (all)" if kind == "Pinocchio calls" else (
+            f"{Path(file).name}:{line}({name})" if file != "~" else name)
+        entries.append((tottime, n, label))
+    total = sum(kinds.values())
+    print("  cProfile shares by kind: " + ", ".join(f"{kind} {100 * seconds / total:.0f} %" for kind, seconds in
+                                                    sorted(kinds.items(), key=lambda item: -item[1])))
+    print("  largest entries under cProfile (share of own time, calls per step):")
+    for tottime, n, label in sorted(entries, reverse=True)[:12]:
+        print(f"    {100 * tottime / total:5.1f} %  {n / 1000:5.1f}  {label}")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3, help="replays and master runs per figure (best taken)")
@@ -268,7 +314,7 @@ def main(argv=None):
     cases = [int(c) for c in args.capture_cases.split(",") if c]
     aba, session = AbaUnit(), Session()
     print(machine())
-    print(f"aba unit: pin.aba on the tracking plant's model, {aba.us():.2f} us now (median of the run below)")
+    print(f"aba unit: pin.aba on the tracking plant's model, {aba.us():.2f} us at the start")
     print(f"  {'':<46} {'model code':>20} | {'through its FMU':>24} | {'its Pinocchio calls':>16}")
     with tempfile.TemporaryDirectory(prefix="speed_") as tmp:
         folder = Path(tmp)
@@ -276,6 +322,7 @@ def main(argv=None):
         tracking_rows(folder, aba, args.repeat, session)
         capture_rows(folder, aba, args.repeat, session, cases)
         session.close()
+    profile_tracking(aba, args.repeat)
     print(f"aba unit over the run: median {aba.value:.2f} us, range {min(aba.samples):.2f} to {max(aba.samples):.2f} us")
     return 0
 

@@ -9,6 +9,7 @@ there; the step size it last proposed is kept as part of the state, so that a
 restored state continues bit for bit.
 """
 import math
+from functools import partial
 from operator import itemgetter
 
 import numpy as np
@@ -38,6 +39,7 @@ class DualArmPlantModel:
         self.closure = None
         self._nominal = None
         self._ode, self._ode_dt, self._tau, self._body_force, self._t_rhs = None, None, None, None, None
+        self._accelerate = None
         self._xdot = np.empty(2 * self.nv)
         self._read_actuation = itemgetter(*ACTUATION)
         self._torque_names = tuple(tuple(f"arm{a}.tau{k}" for k in range(1, self.layout.n_links + 1)) for a in ARMS)
@@ -143,6 +145,15 @@ class DualArmPlantModel:
             return self.closure.acceleration(self.data, q, v, tau)
         return pin.aba(self.model, self.data, q, v, tau)
 
+    def _dynamics(self):
+        """`acceleration` for the grasp of this step, as one function (q, v, tau) -> a.
+
+        Chosen once per step, not at each of the 13 evaluations: each Python call layer costs about 0.3 us.
+        """
+        if self.closure is not None:
+            return partial(self.closure.acceleration, self.data)
+        return partial(pin.aba, self.model, self.data)
+
     def _rhs(self, t, x):
         """dx/dt = (v, a(q, v, tau)) with the held inputs of `_integrate`; notes the time of the evaluation.
 
@@ -156,7 +167,7 @@ class DualArmPlantModel:
             c, s = np.cos(x[2]), np.sin(x[2])
             tau[0], tau[1] = c * fx - s * fy, s * fx + c * fy
         out[:nv] = x[nv:]
-        out[nv:] = self.acceleration(x[:nv], x[nv:], tau)
+        out[nv:] = self._accelerate(x[:nv], x[nv:], tau)
         self._t_rhs = t
         return out
 
@@ -186,6 +197,7 @@ class DualArmPlantModel:
         self._tau = self.generalized_forces(signals) if tau is None else tau.copy()
         fx, fy = signals["base.fx"], signals["base.fy"]
         self._body_force = (fx, fy) if (fx != 0.0 or fy != 0.0) else None
+        self._accelerate = self._dynamics()
         solver = self._solver(dt)
         solver.set_initial_value(self.x, t)
         self._t_rhs = None
