@@ -252,7 +252,7 @@ def capture_rows(folder, aba, repeat, session, cases):
     data = recorded_run(case1, capture.variants[1]["stop_time"])
     for instance, label in (("controller", "maneuver controller, one sample"),
                             ("supervisor", "phase supervisor, one step (capture)")):
-        instance_row(label, case1, data, folder, instance, aba, 1, session)
+        instance_row(label, case1, data, folder, instance, aba, repeat, session)
     for case in cases:
         variant = capture.variants[case]
         us, steps = master_cost(system.with_overrides(variant["parameters"]), variant["stop_time"], 1, session)
