@@ -147,13 +147,6 @@ class CoordinatedControl:
         m = np.array(_read_object(signals) + _read_desired(signals))   # X, V, X_d, V_d, A_d: one array, then views
         return zhao.servo_acceleration(m[6:9], m[9:12], m[12:15], m[0:3], m[3:6], (self.params.gains.kp, self.params.gains.kv))
 
-    def torque(self, law, acceleration):
-        """tau = tau_p + tau_i (eq. 18), (2N,); zero when singular."""
-        if law.singular:
-            return np.zeros(2 * self.n_links)
-        tau_i = zhao.internal_force_torque(law.J, law.P_N, self.F_I_d, self.params.gains.ki, self.z)
-        return zhao.position_torque(law.A_c, law.B_c, acceleration) + tau_i
-
     def _sample(self, signals):
         """(law, X_c-ddot_cmd, tau_p, F_I): what the outputs take from the inputs alone, once per distinct input.
 
@@ -172,9 +165,12 @@ class CoordinatedControl:
     # ------------------------------------------------------------------ block protocol
     def outputs(self, signals):
         law, acceleration, tau_p, F_I = self._sample(signals)
-        F_cmd = law.P_N @ (self.F_I_d + self.params.gains.ki * self.z)
-        # eq. (20): tau_i = J^T P_N (F_I^d + K_i z) = J^T F_cmd (`zhao.internal_force_torque`, sharing F_cmd)
-        tau = np.zeros(2 * self.n_links) if law.singular else tau_p + law.J.T @ F_cmd
+        ki = self.params.gains.ki
+        F_cmd = law.P_N @ (self.F_I_d + ki * self.z)
+        if law.singular:
+            tau = np.zeros(2 * self.n_links)
+        else:   # tau = tau_p + tau_i, eq. (18)
+            tau = tau_p + zhao.internal_force_torque(law.J, law.P_N, self.F_I_d, ki, self.z)
         out = dict(self._unused)
         out.update(zip(self._output_names, np.concatenate((tau, F_I, F_cmd, acceleration)).tolist()))
         out["condition.Je"], out["condition.grasp"], out["singular"] = law.cond_Je, law.cond_grasp, law.singular
@@ -184,13 +180,13 @@ class CoordinatedControl:
         if not math.isfinite(sum(_read_inputs(signals))):
             require_finite(signals, STATE + WRENCHES + DESIRED)   # names the first culprit (a sum of finite
             # values may overflow: then none is named and the step goes on)
-        law, _, _, F_I = self._sample(signals)
+        law = self._sample(signals)[0]
         if law.singular:
             raise SingularConfiguration(
                 f"condition number of J_e {law.cond_Je:.3g}, of J_ce {law.cond_grasp:.3g}, above condition.max = "
                 f"{self.params.condition_max:g} at t = {t:.9g} s: the arms are at a singular configuration of the "
                 "closed chain")
-        self.z = self.z + dt * (self.F_I_d - F_I)   # e_f of eq. (20) (`zhao.internal_force_error`, sharing F_I)
+        self.z = self.z + dt * zhao.internal_force_error(self.F_I_d, law.P_N, np.array(_read_wrenches(signals)))
         return self.outputs(signals)
 
     def get_state(self):
