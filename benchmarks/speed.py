@@ -1,6 +1,6 @@
 """Speed of every block against Pinocchio, in aba units, measured side by side in one run (issue 12).
 
-    python benchmarks/speed.py [--repeat 3] [--capture-cases 1,2,3,4]
+    python benchmarks/speed.py [--repeat 3] [--capture-cases 1,2,3,4]     # about 3 minutes
 
 An aba unit is one `pin.aba` on the tracking plant's model at a grasped state (robot, object, 12
 coordinates), timed in this process between the measurements (best of 200 batches): a ratio to it
@@ -14,8 +14,10 @@ recorded inputs (connections of system/systems/*.toml), from its initial state, 
   * through its FMU (fmpy, built from this tree): fmi2SetXXX of its connected inputs, fmi2GetReal of
     its connected outputs, fmi2DoStep; the difference is the FMI layer's cost (pythonfmu and the
     adapter), not the model's.
-The median step of the best of `--repeat` replays is printed, with the Pinocchio floor of the model
-code: the Pinocchio calls it cannot avoid, timed alone at the same states. Then the whole systems
+Each figure is the median step of a replay; of `--repeat` replays (round robin over the blocks, so
+that a burst of load on a shared machine spoils one replay of each block rather than all of one)
+the fastest is printed, in aba units of the median aba of the run (an aba is timed after every
+measurement), with the time spent inside the Pinocchio calls of the same steps (benchmarks/floors.py). Then the whole systems
 through the master (`system.execution.run`, the systems' own recording): wall time per step and the
 real-time factor. Last, where a tracking step's time goes (cProfile of the monolithic loop).
 """
@@ -28,6 +30,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -209,55 +212,98 @@ def machine():
             f"pin {pin.__version__}, numpy {np.__version__}, scipy {scipy.__version__}, fmpy {fmpy.__version__}")
 
 
-def row(label, us, aba, fmu_us=None, floor=None, note=""):
-    target = TARGETS.get(label)
-    text = f"  {label:<46} {us / aba:7.1f} aba {us:8.1f} us"
-    text += f" | FMU {fmu_us / aba:6.1f} aba {fmu_us:8.1f} us" if fmu_us is not None else " |" + " " * 26
-    text += f" | Pinocchio {floor / aba:5.1f} aba" if floor is not None else " |" + " " * 16
-    text += f" | target {target}" if target else ""
-    print(text + (f"  {note}" if note else ""))
+ROWS = []   # (label, model us, FMU us or None, Pinocchio us or None, note): printed at the end
 
 
-def instance_row(label, description, data, folder, instance, aba, repeat, session, overrides=None):
-    """Print one block's row: model code, through its FMU, its Pinocchio calls, replaying `instance`'s inputs."""
+def row(label, model, fmu=None, floor=None, note=""):
+    ROWS.append((label, model, fmu, floor, note))
+
+
+def print_rows(aba):
+    """Every row in aba units of the run's median aba (its fastest replays against the machine's usual speed)."""
+    for label, model, fmu, floor, note in ROWS:
+        target = TARGETS.get(label)
+        text = f"  {label:<46} {model / aba:7.1f} aba {model:8.1f} us"
+        text += f" | FMU {fmu / aba:6.1f} aba {fmu:8.1f} us" if fmu is not None else " |" + " " * 26
+        text += f" | Pinocchio {floor / aba:5.1f} aba" if floor is not None else " |" + " " * 16
+        text += f" | target {target}" if target else ""
+        print(text + (f"  {note}" if note else ""))
+
+
+class Replay(NamedTuple):
+    """What one block's row replays: the block class, its FMU, its parameters and its recorded inputs."""
+    block: type
+    feedthrough: bool
+    path: Path
+    instance: str
+    bindings: dict     # the instance's parameter bindings (set on the FMU)
+    values: dict       # the adapter's signals before any call: start values and bindings (given to the model)
+    rows: list
+    outputs: list      # the connected outputs, read through the FMU
+    h: float
+
+
+def replay_of(description, data, folder, instance, session, overrides=None):
     component, bindings = parameters(description, instance)
     name = Path(component.source).stem
-    block, feedthrough = BLOCKS[name]
     bindings.update(overrides or {})
-    rows, h = input_rows(description, data, instance), description.baseStepSize
-    values = {**defaults(folder / f"{name}.fmu", session), **bindings}
-    model_us = min(replay_model(block, feedthrough, values, rows, h)[0] for _ in range(repeat))
-    fmu_us = min(replay_fmu(session, folder / f"{name}.fmu", instance, bindings, rows,
-                            connected_outputs(description, instance), h) for _ in range(repeat))
-    floor, calls = pinocchio_cost(block, feedthrough, values, rows, h)
-    row(label, model_us, aba.us(), fmu_us, floor, f"({calls:.0f} Pinocchio calls)" if calls else "")
+    path = folder / f"{name}.fmu"
+    return Replay(*BLOCKS[name], path, instance, bindings, {**defaults(path, session), **bindings},
+                  input_rows(description, data, instance), connected_outputs(description, instance),
+                  description.baseStepSize)
+
+
+def best_of(measure, aba, repeat):
+    """The smallest of `repeat` measurements (us), each followed by an aba unit's timing."""
+    best = float("inf")
+    for _ in range(repeat):
+        best = min(best, measure())
+        aba.us()
+    return best
+
+
+def block_rows(replays, aba, repeat, session):
+    """One row per replay. Round robin over the blocks, `repeat` times: a burst of load on the shared
+    machine then spoils one replay of each block, not every replay of one."""
+    best = {label: [float("inf"), float("inf")] for label in replays}
+    for _ in range(repeat):
+        for label, r in replays.items():
+            best[label][0] = min(best[label][0], best_of(
+                lambda: replay_model(r.block, r.feedthrough, r.values, r.rows, r.h)[0], aba, 1))
+            best[label][1] = min(best[label][1], best_of(
+                lambda: replay_fmu(session, r.path, r.instance, r.bindings, r.rows, r.outputs, r.h), aba, 1))
+    for label, r in replays.items():
+        calls = pinocchio_cost(r.block, r.feedthrough, r.values, r.rows, r.h)[1]
+        floor = best_of(lambda: pinocchio_cost(r.block, r.feedthrough, r.values, r.rows, r.h)[0], aba, repeat)
+        row(label, *best[label], floor, f"({calls:.0f} Pinocchio calls)" if calls else "")
 
 
 def tracking_rows(folder, aba, repeat, session):
     description = read_toml(folder / "tracking.toml")
     data = recorded_run(description)
-    for instance, label, overrides in (
-            ("plant", "plant, 10 ms grasped step (tracking motion)", None),
-            ("plant", "plant, 10 ms free step with torques", {"grasped0": False, "grasp": False}),   # released
-            ("controller", "coordinated controller, one sample", None), ("trajectory", "trajectory, one step", None)):
-        instance_row(label, description, data, folder, instance, aba, repeat, session, overrides)
-    master_us, steps = master_cost(description, None, repeat, session)
-    row("tracking step through the master (3 FMUs)", master_us, aba.us(),
-        note=f"= {description.baseStepSize * 1e6 / master_us:.1f} x real time ({steps} steps, the system's recording)")
+    block_rows({label: replay_of(description, data, folder, instance, session, overrides) for instance, label, overrides in (
+        ("plant", "plant, 10 ms grasped step (tracking motion)", None),
+        ("plant", "plant, 10 ms free step with torques", {"grasped0": False, "grasp": False}),   # the same torques
+        ("controller", "coordinated controller, one sample", None), ("trajectory", "trajectory, one step", None))},
+        aba, repeat, session)
+    master = best_of(lambda: master_cost(description, None, 1, session)[0], aba, repeat)
+    row("tracking step through the master (3 FMUs)", master,
+        note=f"= {description.baseStepSize * 1e6 / master:.1f} x real time (the system's recording)")
 
 
 def capture_rows(folder, aba, repeat, session, cases):
     system = read_toml(folder / "capture.toml")
     case1 = system.with_overrides(capture.variants[1]["parameters"])
     data = recorded_run(case1, capture.variants[1]["stop_time"])
-    for instance, label in (("controller", "maneuver controller, one sample"),
-                            ("supervisor", "phase supervisor, one step (capture)")):
-        instance_row(label, case1, data, folder, instance, aba, repeat, session)
+    block_rows({label: replay_of(case1, data, folder, instance, session) for instance, label in (
+        ("controller", "maneuver controller, one sample"), ("supervisor", "phase supervisor, one step (capture)"))},
+        aba, repeat, session)
     for case in cases:
         variant = capture.variants[case]
-        us, steps = master_cost(system.with_overrides(variant["parameters"]), variant["stop_time"], 1, session)
-        row(f"capture --case {case} through the master", us, aba.us(),
-            note=f"= {system.baseStepSize * 1e6 / us:.1f} x real time ({steps} steps; target 20 x)")
+        description = system.with_overrides(variant["parameters"])
+        best = best_of(lambda: master_cost(description, variant["stop_time"], 1, session)[0], aba, repeat)
+        row(f"capture --case {case} through the master", best,
+            note=f"= {system.baseStepSize * 1e6 / best:.1f} x real time (target 20 x)")
 
 
 def _kind(file, name):
@@ -279,15 +325,18 @@ def profile_tracking(aba, repeat):
     from tracking import monolithic   # benchmarks/tracking.py: plant, controller, trajectory in one loop
     per_step = min(monolithic(10.0, 0.01)[0] for _ in range(repeat)) / 1000 * 1e6
     with floors.timed_pinocchio() as proxy:   # each Pinocchio call in a Python wrapper that cProfile sees
-        started = time.perf_counter()
-        monolithic(10.0, 0.01)
-        wrapped = (time.perf_counter() - started) / 1000 * 1e6
-        in_pinocchio, calls = proxy.seconds / 1000 * 1e6, proxy.calls / 1000
+        runs = []
+        for _ in range(repeat):
+            seconds, started = proxy.seconds, time.perf_counter()
+            monolithic(10.0, 0.01)
+            runs.append(((time.perf_counter() - started) / 1000 * 1e6, (proxy.seconds - seconds) / 1000 * 1e6))
+        wrapped, in_pinocchio = min(runs)
+        calls = proxy.calls / 1000 / repeat
         profile = cProfile.Profile()
         profile.enable()
         monolithic(10.0, 0.01)
         profile.disable()
-    unit = aba.us()
+    unit = aba.value
     print(f"one tracking step of the model code (monolithic loop, 1000 steps): {per_step:.1f} us = "
           f"{per_step / unit:.1f} aba; inside Pinocchio {in_pinocchio:.1f} us = {in_pinocchio / unit:.1f} aba "
           f"({calls:.0f} calls; the timing wrappers add {wrapped - per_step:.1f} us)")
@@ -314,16 +363,18 @@ def main(argv=None):
     cases = [int(c) for c in args.capture_cases.split(",") if c]
     aba, session = AbaUnit(), Session()
     print(machine())
-    print(f"aba unit: pin.aba on the tracking plant's model, {aba.us():.2f} us at the start")
-    print(f"  {'':<46} {'model code':>20} | {'through its FMU':>24} | {'its Pinocchio calls':>16}")
+    aba.us()
     with tempfile.TemporaryDirectory(prefix="speed_") as tmp:
         folder = Path(tmp)
         build(folder)
         tracking_rows(folder, aba, args.repeat, session)
         capture_rows(folder, aba, args.repeat, session, cases)
         session.close()
+    print(f"aba unit: pin.aba on the tracking plant's model, median {aba.value:.2f} us over the run "
+          f"({len(aba.samples)} timings, {min(aba.samples):.2f} to {max(aba.samples):.2f} us)")
+    print(f"  {'':<46} {'model code':>20} | {'through its FMU':>24} | {'its Pinocchio calls':>16}")
+    print_rows(aba.value)
     profile_tracking(aba, args.repeat)
-    print(f"aba unit over the run: median {aba.value:.2f} us, range {min(aba.samples):.2f} to {max(aba.samples):.2f} us")
     return 0
 
 
