@@ -9,11 +9,22 @@ outputs are read, and a cycle of such connections is an algebraic loop.
 """
 
 
-def output_dependencies(md, initial=False):
-    """{output name: set of input names} declared by a model description.
+_DEPENDENCIES = {}   # (id(md), initial) -> (md, table): computed once per model description
 
-    With `initial`, `InitialUnknowns` entries win and `Outputs` fill the rest.
+
+def output_dependencies(md, initial=False):
+    """{output name: set of input names} declared by a model description (computed once per description).
+
+    With `initial`, `InitialUnknowns` entries win and `Outputs` fill the rest. Callers must not
+    modify the returned sets.
     """
+    cached = _DEPENDENCIES.get((id(md), initial))
+    if cached is None or cached[0] is not md:
+        cached = _DEPENDENCIES[id(md), initial] = (md, _declared_dependencies(md, initial))
+    return cached[1]
+
+
+def _declared_dependencies(md, initial):
     inputs = {v.name for v in md.modelVariables if v.causality == "input"}
     table = {}
     sources = [md.outputs] + ([md.initialUnknowns] if initial else [])
@@ -33,7 +44,7 @@ def output_dependencies(md, initial=False):
 
 def feedthrough_inputs(md, initial=False):
     """Inputs on which at least one output depends directly."""
-    return set().union(*output_dependencies(md, initial).values())
+    return set().union(*output_dependencies(md, initial).values())   # a new set: callers may keep it
 
 
 def variable_graph(description, models, initial=False):

@@ -46,6 +46,7 @@ class BlockSlave(Fmi2Slave):
         self._rebuild = True        # a parameter changed: the block must be built again
         self._initialized = False
         self._real_names = {}       # value reference -> name, Real variables (the fast get_real)
+        self._real_inputs = {}      # value reference -> name, Real inputs (the fast set_real)
         self._output_names = set()
         self._declare_ports()
 
@@ -70,6 +71,8 @@ class BlockSlave(Fmi2Slave):
                 self.register_variable(variable, nested=False)
                 if port.kind == "Real":
                     self._real_names[variable.value_reference] = port.name
+                if port.kind == "Real" and causality == Causality.input:
+                    self._real_inputs[variable.value_reference] = port.name
                 if causality == Causality.output:
                     self._output_names.add(port.name)
 
@@ -83,6 +86,15 @@ class BlockSlave(Fmi2Slave):
             self._refresh()
         signals = self.signals
         return [signals[name] for name in names]
+
+    def set_real(self, vrs, values):
+        """pythonfmu's set_real without a setter call per value where every reference is a Real input (the hot path)."""
+        inputs = self._real_inputs
+        if not all(vr in inputs for vr in vrs):   # parameters, or a wrong reference: the checked way
+            return super().set_real(vrs, values)
+        self.signals.update(zip([inputs[vr] for vr in vrs], map(float, values)))
+        if self.FEEDTHROUGH or not self._initialized:
+            self._stale = True
 
     def _write(self, name, value, causality):
         if causality == Causality.parameter:
