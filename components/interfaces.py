@@ -629,3 +629,136 @@ def _zhao_planar_3d():
 
 
 ZHAO_PLANAR_3D = _zhao_planar_3d()
+
+
+# ============================================================================= 3D coordinated control (issue 14)
+# CoordinatedController3D and ObjectTrajectory3D: the same law and trajectory as the planar blocks, on the 3D
+# contract's names (INTERFACES.md, "3D: plant, trajectory and controller").
+def desired_motion_3d():
+    """Desired object motion `xd.*` in 3D: centroid position and attitude quaternion, twist and acceleration in I."""
+    ports = [Port(f"xd.{c}", "m", f"desired object centroid {c} position in I") for c in "xyz"]
+    ports += [Port(f"xd.q{c}", None, f"desired object attitude quaternion {c} (Hamilton, body to I; unit, "
+                   "sign-continuous)", 1.0 if c == "w" else 0.0) for c in "wxyz"]
+    ports += [Port(f"xd.v{c}", "m/s", f"desired object centroid velocity {c} in I") for c in "xyz"]
+    ports += [Port(f"xd.w{c}", "rad/s", f"desired object angular velocity {c} in I") for c in "xyz"]
+    ports += [Port(f"xd.a{c}", "m/s2", f"desired object centroid acceleration {c} in I") for c in "xyz"]
+    ports += [Port(f"xd.alpha{c}", "rad/s2", f"desired object angular acceleration {c} in I") for c in "xyz"]
+    return tuple(ports)
+
+
+def plant3d_port(name):
+    """The 3D plant's port of that name (a 3D controller reads plant outputs under the same names)."""
+    for p in plant3d_outputs() + plant3d_inputs():
+        if p.name == name:
+            return p
+    raise KeyError(name)
+
+
+def coordinated3d_state_inputs():
+    """Plant outputs the 3D law reads as the system's state: base and object pose and twist, joints."""
+    names = [f"base.{c}" for c in POSE_3D + TWIST_3D]
+    names += [f"arm{a}.{v}{k}" for a in ARMS for v in ("q", "qd") for k in range(1, MAX_JOINTS_3D + 1)]
+    names += [f"object.{c}" for c in POSE_3D + TWIST_3D]
+    return tuple(as_inputs(plant3d_port(n) for n in names))
+
+
+def coordinated3d_wrench_inputs():
+    """Measured grip wrenches `wrench{1,2}.*` (6 each, in I about the weld point): only the internal-force integral."""
+    return tuple(as_inputs(plant3d_port(f"wrench{a}.{c}") for a in ARMS for c in WRENCH_3D))
+
+
+def coordinated3d_inputs():
+    return coordinated3d_state_inputs() + coordinated3d_wrench_inputs() + as_inputs(desired_motion_3d())
+
+
+def coordinated3d_outputs():
+    """Joint torques (direct feedthrough of the state and desired motion, not of the wrenches) and diagnostics."""
+    state = tuple(p.name for p in coordinated3d_state_inputs())
+    desired = tuple(p.name for p in desired_motion_3d())
+    wrench = tuple(p.name for p in coordinated3d_wrench_inputs())
+    obj = tuple(f"object.{c}" for c in POSE_3D + TWIST_3D)
+    ports = [_out(f"arm{a}.tau{k}", "N.m", f"joint torque of arm {a}, joint {k}: tau_p + tau_i of Zhao et al. (18) "
+                  "(0 beyond the arm's joints)", state + desired) for a in ARMS for k in range(1, MAX_JOINTS_3D + 1)]
+    for a in ARMS:
+        for c in WRENCH_3D:
+            unit, what = ("N", "force") if c[0] == "f" else ("N.m", "moment")
+            ports.append(_out(f"internal{a}.{c}", unit, f"internal (null-space, eq. 14) part of the measured wrench "
+                              f"of end-effector {a}, {what} {c[1]} in I", wrench + state))
+            ports.append(_out(f"internal_cmd{a}.{c}", unit, f"commanded internal wrench of end-effector {a}, {what} "
+                              f"{c[1]} in I: null-space projection of F_I^d + Ki z (eq. 20)", state))
+    ports += [_out(f"command.{c}", "m/s2", f"commanded object centroid acceleration {c[1]} in I (eq. 19)", obj + desired)
+              for c in ACCELERATION_3D[:3]]
+    ports += [_out(f"command.{c}", "rad/s2", f"commanded object angular acceleration {c[-1]} in I (eq. 19, attitude "
+                   "error on SO(3))", obj + desired) for c in ACCELERATION_3D[3:]]
+    ports += [_out("condition.Je", None, "condition number of the generalized Jacobian J_e (12 x n, eq. 11)", state),
+              _out("condition.grasp", None, "condition number of the grasp matrix J_ce (12 x 6, eq. 15) at the grip "
+                   "frames; a constant of the grips"),
+              _out("singular", None, "condition number above condition.max: torques are 0 and the next step fails",
+                   state, kind="Boolean", start=False)]
+    return tuple(ports)
+
+
+def model3d_mass_scales():
+    """Multipliers of the URDF's masses and inertias in the controller's own model (a model mismatch)."""
+    p = [Port("mass_scale.base", None, "multiplies the mass and inertia tensor of the base body (root link and the links "
+              "fixed to it) in the controller's model; 1 = the URDF's", 1.0)]
+    p += [Port(f"mass_scale.arm{a}.link{k}", None, f"multiplies the mass and inertia tensor of the body that joint {k} "
+               f"of arm {a} moves (with the links fixed to it) in the controller's model; 1 = the URDF's", 1.0)
+          for a in ARMS for k in range(1, MAX_JOINTS_3D + 1)]
+    return tuple(p)
+
+
+# A squeeze of 5 N along the grip line (the default grips are 0.5 m either side along the object's y axis): in the
+# null space of J_ce^T at the default object attitude, as the planar default [5, 0, 0, -5, 0, 0] N is in the plane.
+COORDINATED3D_F_I0 = {1: (0.0, -5.0, 0.0, 0.0, 0.0, 0.0), 2: (0.0, 5.0, 0.0, 0.0, 0.0, 0.0)}
+
+
+def coordinated3d_parameters():
+    """The controller's model (the plant's names and defaults), mass scales, gains, internal forces, singularity limit."""
+    p = list(plant3d_model_parameters()) + list(model3d_mass_scales())
+    p += [Port("gain.kp", None, "position and attitude gain Kp, 1/s2 (Kp E6 of eq. 19)", 100.0),
+          Port("gain.kv", "1/s", "velocity gain Kv (Kv E6 of eq. 19)", 6.7),
+          Port("gain.ki", "1/s", "internal-force integral gain Ki (Ki E12 of eq. 20)", 1.2)]
+    for a in ARMS:
+        for c, f0 in zip(WRENCH_3D, COORDINATED3D_F_I0[a]):
+            unit, what = ("N", "force") if c[0] == "f" else ("N.m", "moment")
+            p.append(Port(f"internal.desired{a}.{c}", unit, f"desired internal wrench F_I^d of end-effector {a}, {what} "
+                          f"{c[1]} in I (projected on the null space of J_ce^T)", 0.0))
+            p.append(Port(f"internal.initial{a}.{c}", unit, f"initial commanded internal wrench F_I(0) of end-effector "
+                          f"{a}, {what} {c[1]} in I: sets z(0) = (F_I(0) - F_I^d) / Ki", f0))
+    p.append(Port("condition.max", None, "largest condition number of J_e and J_ce accepted before the step fails "
+                  "with SingularConfiguration", 1e4))
+    return tuple(p)
+
+
+# The default desired motion for the servicer: about the default object pose, each axis c + a cos(w t + phi), the
+# attitude a rotation by theta(t) = a cos(w t + phi) about a tilted axis; at t = 0 the desired pose is off the
+# object's start by the amplitudes (the paper's kind of initial error) and at rest.
+TRAJECTORY3D_AXES = (("x", SERVICER_OBJECT_POSITION[0], 0.05, 2.0), ("y", SERVICER_OBJECT_POSITION[1], 0.05, 1.5),
+                     ("z", SERVICER_OBJECT_POSITION[2], 0.05, 1.0))
+TRAJECTORY3D_ATTITUDE = {"axis": (1.0 / 3, 2.0 / 3, 2.0 / 3), "amplitude": 0.1, "frequency": 2.0}
+
+
+def trajectory3d_parameters():
+    """p_d(t) = centre + amplitude cos(frequency t + phase) per axis; R_d(t) = exp(theta(t) n) R_c."""
+    p = []
+    for axis, centre, amplitude, frequency in TRAJECTORY3D_AXES:
+        p += [Port(f"{axis}.centre", "m", f"centre of the desired object centroid {axis}", centre),
+              Port(f"{axis}.amplitude", "m", f"amplitude of the desired object centroid {axis}", amplitude),
+              Port(f"{axis}.frequency", "rad/s", f"angular frequency of the desired object centroid {axis}", frequency),
+              Port(f"{axis}.phase", "rad", f"phase of the desired object centroid {axis} at t = 0", 0.0)]
+    rotation = TRAJECTORY3D_ATTITUDE
+    p += [Port(f"attitude.axis.{c}", None, f"axis n of the desired rotation, {c} in I (normalized)", v)
+          for c, v in zip("xyz", rotation["axis"])]
+    p += [Port("attitude.centre", "rad", "centre of the rotation angle theta(t) about the axis", 0.0),
+          Port("attitude.amplitude", "rad", "amplitude of the rotation angle theta(t)", rotation["amplitude"]),
+          Port("attitude.frequency", "rad/s", "angular frequency of theta(t)", rotation["frequency"]),
+          Port("attitude.phase", "rad", "phase of theta(t) at t = 0", 0.0)]
+    p += [Port(f"attitude.q{c}0", None, f"reference attitude R_c (theta = 0), quaternion {c} (normalized)",
+               1.0 if c == "w" else 0.0) for c in "wxyz"]
+    return tuple(p)
+
+
+def trajectory3d_outputs():
+    """`xd.*` (3D) at the FMU's current time: a function of time only (no inputs, no feedthrough)."""
+    return as_outputs(desired_motion_3d())

@@ -7,14 +7,14 @@ from components.fmu.ports import BlockSlave
 from components.spatial.plant import DualArmPlant3DModel
 
 
-class _InResources:
-    """DualArmPlant3DModel.from_parameters with relative URDF paths taken from this FMU's resources/ folder."""
+class InResources:
+    """`block.from_parameters` with relative URDF paths taken from an FMU's resources/ folder (3D plant, controller)."""
 
-    def __init__(self, resources):
-        self.resources = resources
+    def __init__(self, resources, block=DualArmPlant3DModel):
+        self.resources, self.block = resources, block
 
     def from_parameters(self, signals):
-        return DualArmPlant3DModel.from_parameters(signals, self.resources)
+        return self.block.from_parameters(signals, self.resources)
 
 
 class DualArmPlant3D(BlockSlave):
@@ -34,4 +34,4 @@ class DualArmPlant3D(BlockSlave):
         super().__init__(**kwargs)
         # The default robot ships in resources/; a copy of `components` imported from elsewhere must not decide.
         if self.resources:
-            self.BLOCK = _InResources(self.resources)
+            self.BLOCK = InResources(self.resources)

@@ -1,0 +1,94 @@
+"""Desired object motion in 3D with its exact derivatives (plain Python, no FMI).
+
+Position: each axis c + a cos(w t + phi), as the planar trajectory (Zhao et al.
+sec. 4). Attitude: R_d(t) = exp(theta(t) [n]x) R_c, a rotation by theta(t) =
+c + a cos(w t + phi) about a fixed axis n (in I) applied to a reference attitude
+R_c; the angular velocity in I is theta'(t) n and the angular acceleration
+theta''(t) n, exactly (rotations about one fixed axis commute). The quaternion
+is (cos(theta/2), sin(theta/2) n) * q_c: continuous in time, and its sign never
+flips while |theta| < pi (refused otherwise).
+
+Timing as the planar block's: the outputs are the values at the block's current
+time, `step(t, dt)` moves it to t + dt (never accumulated here).
+"""
+from dataclasses import dataclass
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from components.control.trajectory import START_TIME, cosine_motion
+from components.dynamics.parameters import finite_parameter
+from components.errors import ConfigurationError
+from components.interfaces import desired_motion_3d
+from components.spatial.parameters import unit_vector
+
+OUTPUTS = tuple(p.name for p in desired_motion_3d())   # x y z qw qx qy qz | vx vy vz wx wy wz | ax ... alphaz
+AXES = ("x", "y", "z")
+FIELDS = ("centre", "amplitude", "frequency", "phase")
+
+
+def _cosine_parameters(p, prefixes):
+    """(centre, amplitude, frequency, phase) arrays over `prefixes` (e.g. 'x.', 'y.'), each checked."""
+    values = []
+    for field in FIELDS:
+        row = [finite_parameter(p, f"{prefix}{field}") for prefix in prefixes]
+        if field == "frequency" and min(row) < 0:
+            name = next(f"{prefix}{field}" for prefix, value in zip(prefixes, row) if value < 0)
+            raise ConfigurationError(f"{name} must be >= 0, got {min(row)!r}")
+        values.append(np.array(row))
+    return values
+
+
+@dataclass(frozen=True)
+class Trajectory3D:
+    position: tuple      # (centre, amplitude, frequency, phase), each (3,)
+    angle: tuple         # (centre, amplitude, frequency, phase), each (1,)
+    axis: np.ndarray     # unit (3,), in I
+    reference: pin.Quaternion
+
+    @classmethod
+    def from_signals(cls, p):
+        angle = _cosine_parameters(p, ["attitude."])
+        largest = abs(angle[0][0]) + abs(angle[1][0])
+        if largest >= math.pi:
+            raise ConfigurationError(f"attitude.centre and attitude.amplitude must keep |theta(t)| < pi (a continuous "
+                                     f"quaternion), got |centre| + |amplitude| = {largest!r}")
+        axis = np.array(unit_vector(p, "attitude.axis."))
+        qw, qx, qy, qz = unit_vector(p, "attitude.q", ("w0", "x0", "y0", "z0"))
+        return cls(tuple(_cosine_parameters(p, [f"{a}." for a in AXES])), tuple(angle), axis,
+                   pin.Quaternion(qw, qx, qy, qz))
+
+    def at(self, t):
+        """(p_d, quaternion wxyz, v_d, omega_d, a_d, alpha_d) at time t, each a (3,) or (4,) array."""
+        p, v, a = cosine_motion(*self.position, t)
+        theta, rate, acceleration = (float(x[0]) for x in cosine_motion(*self.angle, t))
+        half = 0.5 * theta
+        turn = pin.Quaternion(math.cos(half), *(math.sin(half) * self.axis))
+        q = turn * self.reference
+        return p, np.array([q.w, q.x, q.y, q.z]), v, rate * self.axis, a, acceleration * self.axis
+
+
+class ObjectTrajectory3DModel:
+    """Block of the desired 3D object motion; its only state is the current time."""
+
+    def __init__(self, trajectory, start_time=0.0):
+        self.trajectory = trajectory
+        self.t = float(start_time)
+
+    @classmethod
+    def from_parameters(cls, signals):
+        return cls(Trajectory3D.from_signals(signals), signals.get(START_TIME, 0.0))
+
+    def outputs(self, signals=None):
+        return dict(zip(OUTPUTS, np.concatenate(self.trajectory.at(self.t)).tolist()))
+
+    def step(self, signals, t, dt):
+        self.t = t + dt
+        return self.outputs(signals)
+
+    def get_state(self):
+        return {"t": self.t}
+
+    def set_state(self, state):
+        self.t = float(state["t"])
