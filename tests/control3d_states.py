@@ -79,7 +79,7 @@ def plant_parameters(plant, signals):
 
 def controller_inputs(plant_outputs, desired=DESIRED):
     signals = {p.name: p.start for p in coordinated3d_inputs()}
-    signals.update({n: plant_outputs[n] for n in STATE + WRENCHES})
+    signals.update({n: plant_outputs[n] for n in STATE + WRENCHES if n in plant_outputs})
     signals.update(desired)
     return signals
 
