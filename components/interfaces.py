@@ -659,7 +659,9 @@ def coordinated3d_state_inputs():
     names = [f"base.{c}" for c in POSE_3D + TWIST_3D]
     names += [f"arm{a}.{v}{k}" for a in ARMS for v in ("q", "qd") for k in range(1, MAX_JOINTS_3D + 1)]
     names += [f"object.{c}" for c in POSE_3D + TWIST_3D]
-    return tuple(as_inputs(plant3d_port(n) for n in names))
+    # Attitudes start at the identity (qw = 1): a zero quaternion is no attitude at all.
+    return tuple(Port(p.name, p.unit, p.description, 1.0 if p.name.endswith(".qw") else p.start, p.kind)
+                 for p in as_inputs(plant3d_port(n) for n in names))
 
 
 def coordinated3d_wrench_inputs():

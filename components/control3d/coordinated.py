@@ -41,6 +41,7 @@ _INTERNAL = tuple(f"internal{a}.{c}" for a in ARMS for c in WRENCH_3D)
 _INTERNAL_CMD = tuple(f"internal_cmd{a}.{c}" for a in ARMS for c in WRENCH_3D)
 _COMMAND = tuple(f"command.{c}" for c in ACCELERATION_3D)
 _read_state, _read_wrenches, _read_desired = itemgetter(*STATE), itemgetter(*WRENCHES), itemgetter(*DESIRED)
+_read_inputs = itemgetter(*(STATE + WRENCHES + DESIRED))
 _BODY = {body: itemgetter(*(f"{body}.{c}" for c in POSE_3D + TWIST_3D)) for body in ("base", "object")}
 
 
@@ -61,6 +62,18 @@ class LawTerms3D:
     @property
     def singular(self):
         return self.A_c is None
+
+
+@dataclass(frozen=True)
+class Sample:
+    """What one set of inputs gives, whatever the integral state z: the law's terms, the commanded object
+    acceleration (6,), the position torque tau_p (n,) of eq. (19) and the internal part P_N F (12,) of the measured
+    wrenches F (12,)."""
+    law: LawTerms3D
+    acceleration: np.ndarray
+    tau_p: np.ndarray
+    F_I: np.ndarray
+    F: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -89,7 +102,8 @@ def law_terms(terms, held, target, cond_grasp, condition_max):
     shift = zhao3d.momentum_shift(held.p_c)
     P_c = shift @ obj.M_c
     G = zhao3d.held_momentum_map(terms.P_r, P_c, terms.J_h, J_c)
-    J_e_inv, cond_Je = zhao.inverse_and_condition(zhao3d.generalized_jacobian(terms.J_h, zhao3d.base_velocity_map(G)))
+    J_e_inv, cond_Je = zhao3d.pseudo_inverse_and_condition(zhao3d.generalized_jacobian(terms.J_h,
+                                                                                         zhao3d.base_velocity_map(G)))
     reduced = zhao3d.reduced_dynamics(terms.H, terms.n, terms.J_h)
     J_ce_T_pinv, P_N = zhao3d.force_decomposition(J_ce)
     if max(cond_Je, cond_grasp) > condition_max:
@@ -125,11 +139,12 @@ class CoordinatedControl3D:
         self.z = params.z0
         self.F_I_d = np.array(params.F_I_d)
         self.cond_grasp = grasp_condition(params.object)
-        self._cached = (None, None)
+        self._cached, self._sampled = (None, None), (None, None)
         names = [(f"arm{a}", k) for a, n in zip(ARMS, lay.n_joints) for k in range(1, n + 1)]
         self._tau_index = self.nominal.v_index - 6     # joint k of arm a in the reduced dynamics' joint order
         self._torque_names = tuple(f"{arm}.tau{k}" for arm, k in names)
-        self._joint_names = (tuple(f"{arm}.q{k}" for arm, k in names), tuple(f"{arm}.qd{k}" for arm, k in names))
+        self._read_angles = itemgetter(*(f"{arm}.q{k}" for arm, k in names))
+        self._read_rates = itemgetter(*(f"{arm}.qd{k}" for arm, k in names))
         self._unused = {f"arm{a}.tau{k}": 0.0 for a, n in zip(ARMS, lay.n_joints) for k in range(n + 1, MAX_JOINTS_3D + 1)}
 
     @classmethod
@@ -139,9 +154,8 @@ class CoordinatedControl3D:
     # ------------------------------------------------------------------ evaluation
     def state(self, signals):
         """(q, v) of the controller's model from the measured plant outputs."""
-        joints = tuple([signals[n] for n in names] for names in self._joint_names)
-        return self.nominal.configuration(body_state(_BODY["base"](signals)), joints,
-                                          body_state(_BODY["object"](signals)))
+        joints = (self._read_angles(signals), self._read_rates(signals))
+        return self.nominal.configuration(body_state(_BODY["base"](signals)), joints)
 
     def held_object(self, signals):
         p_c, quat, v_c, omega = body_state(_BODY["object"](signals))
@@ -149,11 +163,16 @@ class CoordinatedControl3D:
 
     def law(self, signals):
         """`LawTerms3D` at the measured state, evaluated once per distinct state."""
+        return self._law_and_object(signals)[0]
+
+    def _law_and_object(self, signals):
+        """(`LawTerms3D`, `HeldObject`) at the measured state, evaluated once per distinct state."""
         key = _read_state(signals)
         if self._cached[0] != key:
+            held = self.held_object(signals)
             terms = self.nominal.terms(*self.state(signals))
-            self._cached = (key, law_terms(terms, self.held_object(signals), self.params.object, self.cond_grasp,
-                                           self.params.condition_max))
+            self._cached = (key, (law_terms(terms, held, self.params.object, self.cond_grasp, self.params.condition_max),
+                                  held))
         return self._cached[1]
 
     def closed_chain_velocity(self, q, X_c_dot, self_motion=None):
@@ -173,7 +192,7 @@ class CoordinatedControl3D:
         J_s = zhao3d.base_velocity_map(zhao3d.held_momentum_map(terms.P_r, zhao3d.momentum_shift(placement.translation)
                                                                  @ obj.M_c, terms.J_h, J_c))
         J_e = zhao3d.generalized_jacobian(terms.J_h, J_s)
-        J_e_inv = zhao.inverse_and_condition(J_e)[0]
+        J_e_inv = zhao3d.pseudo_inverse_and_condition(J_e)[0]
         q_dot = J_e_inv @ zhao3d.grasp_matrix(r) @ X_c_dot
         if self_motion is not None:
             q_dot += self_motion - J_e_inv @ (J_e @ self_motion)
@@ -182,45 +201,58 @@ class CoordinatedControl3D:
         v[nominal.layout.object_v] = np.concatenate((placement.rotation.T @ X_c_dot[:3], placement.rotation.T @ X_c_dot[3:]))
         return v
 
-    def commanded_acceleration(self, signals):
-        """Servo acceleration of eq. (19), (6,): position and attitude (on SO(3)) from the desired and measured motion."""
-        held = self.held_object(signals)
+    def commanded_acceleration(self, signals, held=None):
+        """Servo acceleration of eq. (19), (6,): position and attitude (on SO(3)) from the desired and measured motion.
+
+        held : the measured `HeldObject`, if already read from `signals`.
+        """
+        held = self.held_object(signals) if held is None else held
         d = np.array(_read_desired(signals), dtype=float)
         desired = (d[:3], rotation(d[3:7]), d[7:13], d[13:19])
         gains = self.params.gains
         return zhao3d.servo_acceleration(desired, (held.p_c, held.R, held.V), (gains.kp, gains.kv))
 
-    def torque(self, law, acceleration):
+    def sample(self, signals):
+        """`Sample` of the current inputs, evaluated once per distinct set of inputs (then reused by `step`)."""
+        key = _read_inputs(signals)
+        if self._sampled[0] != key:
+            law, held = self._law_and_object(signals)
+            acceleration = self.commanded_acceleration(signals, held)
+            F = np.array(_read_wrenches(signals))
+            tau_p = None if law.singular else zhao.position_torque(law.A_c, law.B_c, acceleration)
+            self._sampled = (key, Sample(law, acceleration, tau_p, law.P_N @ F, F))
+        return self._sampled[1]
+
+    def torque(self, sample):
         """tau = tau_p + tau_i (eq. 18), (n,) in the model's joint order; zero when singular."""
+        law = sample.law
         if law.singular:
             return np.zeros(len(self._torque_names))
-        tau_i = zhao.internal_force_torque(law.J, law.P_N, self.F_I_d, self.params.gains.ki, self.z)
-        return zhao.position_torque(law.A_c, law.B_c, acceleration) + tau_i
+        return sample.tau_p + zhao.internal_force_torque(law.J, law.P_N, self.F_I_d, self.params.gains.ki, self.z)
 
     # ------------------------------------------------------------------ block protocol
     def outputs(self, signals):
-        law = self.law(signals)
-        acceleration = self.commanded_acceleration(signals)
-        tau = self.torque(law, acceleration)
-        F_I = law.P_N @ np.array(_read_wrenches(signals))
+        sample = self.sample(signals)
+        law = sample.law
         F_cmd = law.P_N @ (self.F_I_d + self.params.gains.ki * self.z)
-        out = dict(zip(self._torque_names, tau[self._tau_index].tolist()), **self._unused)
-        out.update(zip(_INTERNAL, F_I.tolist()))
+        out = dict(zip(self._torque_names, self.torque(sample)[self._tau_index].tolist()), **self._unused)
+        out.update(zip(_INTERNAL, sample.F_I.tolist()))
         out.update(zip(_INTERNAL_CMD, F_cmd.tolist()))
-        out.update(zip(_COMMAND, acceleration.tolist()))
+        out.update(zip(_COMMAND, sample.acceleration.tolist()))
         out["condition.Je"], out["condition.grasp"], out["singular"] = law.cond_Je, law.cond_grasp, law.singular
         return out
 
     def step(self, signals, t, dt):
-        if not np.isfinite(_read_state(signals) + _read_wrenches(signals) + _read_desired(signals)).all():
+        if not np.isfinite(_read_inputs(signals)).all():
             require_finite(signals, STATE + WRENCHES + DESIRED)   # names the first culprit
-        law = self.law(signals)
+        sample = self.sample(signals)
+        law = sample.law
         if law.singular:
             raise SingularConfiguration(
                 f"condition number of J_e {law.cond_Je:.3g}, of J_ce {law.cond_grasp:.3g}, above condition.max = "
                 f"{self.params.condition_max:g} at t = {t:.9g} s: the arms are at a singular configuration of the "
                 "closed chain")
-        self.z = self.z + dt * zhao.internal_force_error(self.F_I_d, law.P_N, np.array(_read_wrenches(signals)))
+        self.z = self.z + dt * zhao.internal_force_error(self.F_I_d, law.P_N, sample.F)
         return self.outputs(signals)
 
     def get_state(self):

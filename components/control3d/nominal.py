@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from components.spatial.model import build_model, free_flyer_configuration, free_flyer_velocity
+from components.spatial.model import build_model
 from components.spatial.urdf import read_robot
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -77,19 +77,24 @@ class NominalModel3D:
         # Where arm 1's then arm 2's joints are in q and v (arm 1 need not come first in the URDF).
         self.q_index = np.concatenate([np.arange(s.start, s.stop) for s in self.layout.arm_q])
         self.v_index = np.concatenate([np.arange(s.start, s.stop) for s in self.layout.arm_v])
+        self._q, self._v = pin.neutral(self.model), np.zeros(self.model.nv)
 
-    def configuration(self, base, joints, obj):
-        """(q, v) of the model from measured centroid poses and twists in I and joint angles and rates.
+    def configuration(self, base, joints):
+        """(q, v) of the model from the base's measured centroid pose and twist in I and the joint angles and rates.
 
-        base, obj : (position (3,), quaternion wxyz (4,), velocity (3,), angular velocity (3,)); joints :
-        (angles (n,), rates (n,)), arm 1 then arm 2.
+        base : (position (3,), quaternion (qw, qx, qy, qz) body to I, velocity (3,), angular velocity (3,)); joints :
+        (angles (n,), rates (n,)), arm 1's joints then arm 2's. The object's coordinates stay at rest at
+        the origin: no robot term depends on them (the object is a separate subtree of the model).
         """
-        lay = self.layout
-        q, v = np.empty(self.model.nq), np.empty(self.model.nv)
-        q[:7] = free_flyer_configuration(base[0], base[1], self.base_com)
-        v[:6] = free_flyer_velocity(q[:7], base[2], base[3], self.base_com)
-        q[lay.object_q] = free_flyer_configuration(obj[0], obj[1])
-        v[lay.object_v] = free_flyer_velocity(q[lay.object_q], obj[2], obj[3])
+        position, (qw, qx, qy, qz), velocity, omega = base
+        quaternion = pin.Quaternion(qw, qx, qy, qz).normalized()
+        rotation = quaternion.toRotationMatrix()
+        q, v = self._q.copy(), self._v.copy()
+        q[:3] = position - rotation @ self.base_com
+        q[3:7] = quaternion.coeffs()
+        omega_local = rotation.T @ omega
+        v[:3] = rotation.T @ velocity - pin.skew(omega_local) @ self.base_com
+        v[3:6] = omega_local
         q[self.q_index], v[self.v_index] = joints
         return q, v
 

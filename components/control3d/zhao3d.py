@@ -22,12 +22,15 @@ says what was derived again; the 3D forms follow the same derivations.
 """
 import numpy as np
 import pinocchio as pin
+from scipy.linalg import lapack
 
 from components.control.zhao import ReducedDynamics, solve
 
 NB = 6   # free-flyer base velocity coordinates (linear, angular, in the base joint frame)
 _E3 = np.eye(3)
 _E12 = np.eye(12)
+_STACKED_E6 = np.vstack((np.eye(6), np.eye(6)))   # (12, 6): the identity blocks of J_ce (and of J_c, transposed)
+_HALF_STACKED_E6 = 0.5 * _STACKED_E6.T
 
 
 def hand_to_object_map(r):
@@ -37,11 +40,9 @@ def hand_to_object_map(r):
     J_cei^-1 = [[E, [r_i]x], [0, E]]: v_c = v_ei - omega_ei x r_i, omega_c = omega_ei
     (exact on the closed chain, where both hands agree).
     """
-    J_c = np.zeros((6, 12))
-    for i, r_i in enumerate(r):
-        J_c[:, 6 * i:6 * i + 6] = np.eye(6)
-        J_c[:3, 6 * i + 3:6 * i + 6] = pin.skew(r_i)
-    return 0.5 * J_c
+    J_c = _HALF_STACKED_E6.copy()
+    J_c[:3, 3:6], J_c[:3, 9:12] = 0.5 * pin.skew(r[0]), 0.5 * pin.skew(r[1])
+    return J_c
 
 
 def hand_to_object_map_rate(r, omega_c, X_e_dot):
@@ -49,10 +50,9 @@ def hand_to_object_map_rate(r, omega_c, X_e_dot):
 
     r : (2, 3); omega_c : (3,) object angular velocity in I; X_e_dot : (12,) hand twists. Returns (6,).
     """
-    out = np.zeros(6)
-    for i, r_i in enumerate(r):
-        out[:3] += pin.skew(pin.skew(omega_c) @ r_i) @ X_e_dot[6 * i + 3:6 * i + 6]
-    return 0.5 * out
+    w = pin.skew(omega_c)
+    linear = pin.skew(w @ r[0]) @ X_e_dot[3:6] + pin.skew(w @ r[1]) @ X_e_dot[9:12]
+    return np.concatenate((0.5 * linear, np.zeros(3)))
 
 
 def momentum_shift(c):
@@ -121,6 +121,25 @@ def generalized_jacobian_rate(G, P_c, momentum_drift, J_h, J_h_dot_v, J_c, J_c_d
     return J_h[:, :NB] @ V_0_dot + J_h_dot_v
 
 
+def pseudo_inverse_and_condition(J_e):
+    """J_e^+ and the 2-norm condition number of a full-rank J_e (12 x n), from its Gram matrix (eq. 16's J_e^-1).
+
+    Wide (n >= 12, redundant arms): J_e^+ = J_e^T (J_e J_e^T)^-1; tall (n < 12, e.g. the planar robot,
+    whose hands cannot leave the plane): (J_e^T J_e)^-1 J_e^T, exact for hand motions in its range.
+    The condition number is sqrt(lambda_max / lambda_min) of the Gram matrix (Cholesky solve and
+    eigenvalues: 25 us against 50-70 us for the SVD; the Gram matrix squares the condition number, which
+    costs digits only near a singularity, where the law stops anyway). Returns (J_e^+ (n, 12), condition;
+    inf and a zero matrix when the Gram matrix is not positive definite).
+    """
+    wide = J_e.shape[1] >= J_e.shape[0]
+    gram = J_e @ J_e.T if wide else J_e.T @ J_e
+    _, x, info = lapack.dposv(gram, J_e if wide else J_e.T)    # gram^-1 J_e (wide) or gram^-1 J_e^T (tall)
+    eigenvalues, _, eig_info = lapack.dsyevd(gram, compute_v=0)
+    if info != 0 or eig_info != 0 or eigenvalues[0] <= 0:
+        return np.zeros(J_e.T.shape), float("inf")
+    return (x.T if wide else x), float(np.sqrt(eigenvalues[-1] / eigenvalues[0]))
+
+
 def reduced_dynamics(H, n, J_h):
     """Joint-space dynamics M q-ddot + C = tau - J^T F with the base eliminated, Zhao et al. eq. (12).
 
@@ -152,10 +171,8 @@ def grasp_matrix(r):
     r : (2, 3) weld points minus the object centroid, in I. Returns J_ce : (12, 6): each hand's
     twist v_ei = v_c + omega_c x r_i, omega_ei = omega_c; J_ce^T F is the object's resultant (13).
     """
-    J_ce = np.zeros((12, 6))
-    for i, r_i in enumerate(r):
-        J_ce[6 * i:6 * i + 6] = np.eye(6)
-        J_ce[6 * i:6 * i + 3, 3:] = -pin.skew(r_i)
+    J_ce = _STACKED_E6.copy()
+    J_ce[0:3, 3:6], J_ce[6:9, 3:6] = pin.skew(-r[0]), pin.skew(-r[1])
     return J_ce
 
 
@@ -165,9 +182,9 @@ def grasp_matrix_rate(r, omega_c):
     r : (2, 3); omega_c : (3,). Returns (12,).
     """
     w = pin.skew(omega_c)
+    centripetal = w @ (w @ r.T)    # (3, 2)
     out = np.zeros(12)
-    for i, r_i in enumerate(r):
-        out[6 * i:6 * i + 3] = w @ (w @ r_i)
+    out[0:3], out[6:9] = centripetal[:, 0], centripetal[:, 1]
     return out
 
 

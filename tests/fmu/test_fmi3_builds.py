@@ -8,7 +8,8 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-PYTHON_FMUS = ["DualArmPlant", "CoordinatedController", "ManeuverController", "PhaseSupervisor", "ObjectTrajectory"]
+PYTHON_FMUS = ["DualArmPlant", "CoordinatedController", "ManeuverController", "PhaseSupervisor", "ObjectTrajectory",
+               "CoordinatedController3D", "ObjectTrajectory3D"]
 TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "String": "String"}
 
 

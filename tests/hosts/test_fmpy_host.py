@@ -31,6 +31,10 @@ SPECS = {
                         "bad": {"tol.position": 0.0}},
     "ObjectTrajectory": {"parameter": "x.amplitude", "values": [0.2, 0.21, 0.19, 0.25],
                          "bad": {"x.frequency": -1.0}},
+    "CoordinatedController3D": {"parameter": "gain.kp", "values": [100.0, 90.0, 110.0, 95.0], "input": "xd.vx",
+                                "bad": {"mass_scale.base": 0.0}},
+    "ObjectTrajectory3D": {"parameter": "attitude.amplitude", "values": [0.1, 0.11, 0.09, 0.12],
+                           "bad": {"attitude.amplitude": 4.0}},
     "ObjectTrajectoryC": {"parameter": "x.amplitude", "values": [0.2, 0.21, 0.19, 0.25]},
 }
 PYTHON_FMUS = [name for name in SPECS if name != "ObjectTrajectoryC"]
@@ -59,13 +63,26 @@ def grasped_state(built_fmu):
 
 
 @pytest.fixture(scope="module")
-def spec(built_fmu, grasped_state):
+def grasped_state_3d(built_fmu):
+    """The 3D plant's outputs at its default grasped start: consistent inputs for the 3D coordinated controller."""
+    from fmpy import read_model_description
+    from system.harness import FmuHarness
+    controller = read_model_description(str(built_fmu("CoordinatedController3D")))
+    inputs = [v.name for v in controller.modelVariables if v.causality == "input"]
+    with FmuHarness(built_fmu("DualArmPlant3D")) as plant:
+        return {name: plant.get(name) for name in inputs if name in plant.variables and not name.startswith("xd.")}
+
+
+@pytest.fixture(scope="module")
+def spec(built_fmu, grasped_state, grasped_state_3d):
     def get(name):
         if not built_fmu(name).exists():
             pytest.skip(f"{name} is not built here (no C compiler)")
         found = dict(SPECS[name])
         if name == "CoordinatedController":
             found["start"] = dict(grasped_state, **{"xd.x": 1.5, "xd.y": 1.0})
+        if name == "CoordinatedController3D":
+            found["start"] = dict(grasped_state_3d, **{"xd.x": 2.05, "xd.qw": 1.0})
         return found
     return get
 
@@ -124,7 +141,8 @@ def test_fmi3_build_equals_fmi2_build(fmu_path, spec, name):
     assert fmi3 == fmi2
 
 
-STATEFUL = [b for b in BUILDS if b[0] in ("DualArmPlant", "CoordinatedController", "ObjectTrajectory")]
+STATEFUL = [b for b in BUILDS if b[0] in ("DualArmPlant", "CoordinatedController", "ObjectTrajectory",
+                                          "CoordinatedController3D", "ObjectTrajectory3D")]
 
 
 @pytest.mark.parametrize("name, version", STATEFUL, ids=[f"{n}-fmi{v}" for n, v in STATEFUL])

@@ -1,0 +1,191 @@
+"""Benchmark: the 10 s `tracking3d` co-simulation, and the cost of each block per step in units of pin.aba.
+
+    python benchmarks/tracking3d.py [--stop-time 10] [--step 0.01] [--repeat 3]
+
+Measures, side by side in this one process (best of `--repeat` for wall times, medians for per-step costs):
+  * the master (`system.execution.run` of system/systems/tracking3d.toml on FMUs freshly built from this
+    tree, every recorded output kept in memory): wall time and real-time factor (target: 10 or more);
+  * each FMU's cost per step inside its FMI calls, from a loop of raw fmpy calls in the master's order
+    (the controller's law is evaluated in its fmi2GetReal of the torques: direct feedthrough);
+  * the same equations without FMI in one Python loop (`DualArmPlant3DModel.step`,
+    `CoordinatedControl3D.outputs` / `step`, `ObjectTrajectory3DModel.step`), per block, and the
+    controller's parts (model terms from Pinocchio, eqs. (9)-(17), the servo law and outputs);
+every cost also in units of one `pin.aba` on the same 26-velocity model, sampled between the steps (the machine
+is shared: absolute times drift, ratios hold).
+"""
+import argparse
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from plant3d import AbaClock  # noqa: E402  (benchmarks/plant3d.py)
+
+from components.control3d.coordinated import STATE, WRENCHES, CoordinatedControl3D, law_terms  # noqa: E402
+from components.control3d.trajectory import ObjectTrajectory3DModel  # noqa: E402
+from components.interfaces import (coordinated3d_inputs, coordinated3d_parameters, desired_motion_3d,  # noqa: E402
+                                   plant3d_inputs, trajectory3d_parameters)
+from components.spatial.parameters import default_signals  # noqa: E402
+from components.spatial.plant import DualArmPlant3DModel  # noqa: E402
+from system.execution import run  # noqa: E402
+from system.runtime import Session  # noqa: E402
+from system.toml_format import read_toml  # noqa: E402
+
+NAMES = ("DualArmPlant3D", "ObjectTrajectory3D", "CoordinatedController3D")
+MEASURED = STATE + WRENCHES
+XD = tuple(p.name for p in desired_motion_3d())
+TAU = tuple(f"arm{a}.tau{k}" for a in (1, 2) for k in range(1, 8))
+
+
+def build(folder):
+    """The three FMUs from this tree, and tracking3d.toml beside them; returns the toml's path."""
+    subprocess.run([sys.executable, str(ROOT / "build.py"), "--dest", str(folder), "--fmi", "2", *NAMES], check=True,
+                   capture_output=True)
+    return Path(shutil.copy(ROOT / "system" / "systems" / "tracking3d.toml", folder))
+
+
+def cosimulation(toml, stop, step):
+    started = time.perf_counter()
+    result = run(read_toml(toml), stop_time=stop, step=step)
+    return time.perf_counter() - started, result.summary
+
+
+class Timed:
+    """One raw fmpy slave and the time spent inside its calls, per step."""
+
+    def __init__(self, session, path, name):
+        self.slave, self.log = session.instantiate(path, name)
+        self.refs = {v.name: v.valueReference for v in session.unpack(path).modelDescription.modelVariables}
+        self.seconds = []
+        self._step = 0.0
+
+    def call(self, function, *args):
+        started = time.perf_counter()
+        value = function(*args)
+        self._step += time.perf_counter() - started
+        return value
+
+    def close_step(self):
+        self.seconds.append(self._step)
+        self._step = 0.0
+
+
+def per_fmu(folder, stop, step, clock):
+    """Seconds per step inside each FMU's calls (medians), in the master's order: plant, trajectory, controller."""
+    session = Session()
+    fmus = {n: Timed(session, folder / f"{n}.fmu", n) for n in NAMES}
+    plant, trajectory, ctrl = (fmus[n] for n in NAMES)
+    for f in fmus.values():
+        f.slave.setupExperiment(startTime=0.0)
+        f.slave.enterInitializationMode()
+        f.slave.exitInitializationMode()
+    refs = {name: [f.refs[n] for n in names] for name, f, names in
+            (("p_meas", plant, MEASURED), ("c_meas", ctrl, MEASURED), ("t_xd", trajectory, XD), ("c_xd", ctrl, XD),
+             ("c_tau", ctrl, TAU), ("p_tau", plant, TAU))}
+    for k in range(int(round(stop / step))):
+        if k % 20 == 0:
+            clock.sample()
+        measured = plant.call(plant.slave.getReal, refs["p_meas"])
+        ctrl.call(ctrl.slave.setReal, refs["c_meas"], measured)
+        ctrl.call(ctrl.slave.setReal, refs["c_xd"], trajectory.call(trajectory.slave.getReal, refs["t_xd"]))
+        plant.call(plant.slave.setReal, refs["p_tau"], ctrl.call(ctrl.slave.getReal, refs["c_tau"]))
+        for f in (plant, trajectory, ctrl):
+            f.call(f.slave.doStep, k * step, step)
+            f.close_step()
+    for f in fmus.values():
+        f.slave.terminate()
+        session.release(f.slave)
+    return {name: float(np.median(f.seconds)) for name, f in fmus.items()}
+
+
+def monolithic(stop, step, clock):
+    """The same equations in one loop: per-step medians of each block and of the controller's parts, and the wall time."""
+    plant_signals = default_signals() | {p.name: p.start for p in plant3d_inputs()}
+    plant = DualArmPlant3DModel.from_parameters(plant_signals)
+    ctrl = CoordinatedControl3D.from_parameters({p.name: p.start for p in coordinated3d_parameters()})
+    trajectory = ObjectTrajectory3DModel.from_parameters({p.name: p.start for p in trajectory3d_parameters()})
+    signals = {p.name: p.start for p in coordinated3d_inputs()}
+    measured, desired = plant.outputs(plant_signals), trajectory.outputs()
+    costs = {k: [] for k in ("plant", "trajectory", "controller", "terms", "law", "servo")}
+    started = time.perf_counter()
+    for k in range(int(round(stop / step))):
+        if k % 20 == 0:
+            clock.sample()
+        t = k * step
+        signals.update({name: measured[name] for name in MEASURED})
+        signals.update(desired)
+        a = time.perf_counter()
+        torques = ctrl.outputs(signals)
+        ctrl.step(signals, t, step)
+        b = time.perf_counter()
+        plant_signals.update({name: torques[name] for name in TAU})
+        desired = trajectory.step({}, t, step)
+        c = time.perf_counter()
+        measured = plant.step(plant_signals, t, step)
+        d = time.perf_counter()
+        costs["controller"].append(b - a), costs["trajectory"].append(c - b), costs["plant"].append(d - c)
+        if k % 10 == 0:
+            _controller_parts(ctrl, signals, costs)
+    wall = time.perf_counter() - started - sum(costs["terms"]) - sum(costs["law"]) - sum(costs["servo"])
+    return wall, {k: float(np.median(v)) for k, v in costs.items()}
+
+
+def _controller_parts(ctrl, signals, costs):
+    """The controller's parts at the current inputs, timed apart (outside the loop's wall time)."""
+    a = time.perf_counter()
+    terms = ctrl.nominal.terms(*ctrl.state(signals))
+    b = time.perf_counter()
+    law_terms(terms, ctrl.held_object(signals), ctrl.params.object, ctrl.cond_grasp, ctrl.params.condition_max)
+    c = time.perf_counter()
+    ctrl.commanded_acceleration(signals)
+    d = time.perf_counter()
+    costs["terms"].append(b - a), costs["law"].append(c - b), costs["servo"].append(d - c)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--stop-time", type=float, default=10.0)
+    parser.add_argument("--step", type=float, default=0.01)
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args(argv)
+    folder = Path(tempfile.mkdtemp(prefix="bench_tracking3d_"))
+    clock = AbaClock(DualArmPlant3DModel.from_parameters(default_signals() | {p.name: p.start for p in plant3d_inputs()}))
+    try:
+        toml = build(folder)
+        costs = per_fmu(folder, args.stop_time, args.step, clock)
+        cosims, monos = [], []
+        for _ in range(args.repeat):   # interleaved, so that a change of machine load hits both alike
+            cosims.append(cosimulation(toml, args.stop_time, args.step))
+            clock.sample()
+            monos.append(monolithic(args.stop_time, args.step, clock))
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    (wall, summary), (mono_wall, parts) = min(cosims, key=lambda r: r[0]), min(monos, key=lambda r: r[0])
+    aba = clock.median()
+    us = lambda seconds: f"{seconds * 1e6:7.1f} us = {seconds / aba:6.1f} aba"  # noqa: E731
+    steps = int(round(args.stop_time / args.step))
+    print(f"tracking3d, {args.stop_time:g} s at {args.step * 1e3:g} ms ({steps} steps), best of {args.repeat}; "
+          f"pin.aba = {aba * 1e6:.2f} us (servicer and object, nv = 26)")
+    print(f"  co-simulation (master, Jacobi): {wall:.3f} s wall, real-time factor {args.stop_time / wall:.1f} "
+          f"(target >= 10); object error vs analysis {summary['metrics']['object_error_vs_analysis_percent_e0']:.2f} % of e0")
+    print(f"  per step, all blocks and the master: {us(wall / steps)}")
+    for name, seconds in costs.items():
+        print(f"  {name:<24} {us(seconds)} per step (inside its FMI calls)")
+    print(f"  monolithic Python loop: {mono_wall:.3f} s wall, real-time factor {args.stop_time / mono_wall:.1f}; "
+          f"ratio co-simulation / monolithic {wall / mono_wall:.2f}")
+    for name in ("plant", "trajectory", "controller"):
+        print(f"    {name:<22} {us(parts[name])} per step")
+    print(f"    controller parts: model terms (Pinocchio) {us(parts['terms'])}, eqs. (9)-(17) {us(parts['law'])}, "
+          f"servo law {us(parts['servo'])}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
