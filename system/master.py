@@ -84,8 +84,10 @@ class Master:
         edges, broken = {}, set(self.description.loopBreaks)
         if not initial and self.description.feedthrough == "sampled":
             return edges
+        # Once per instance, not per connection: a 100-connection system (tracking3d) spent 0.1 s here per run.
+        feedthrough = {name: graph.feedthrough_inputs(md, initial) for name, md in self.models.items()}
         for c in self.description.connections:
-            if c not in broken and c.endConnector in graph.feedthrough_inputs(self.models[c.endElement], initial):
+            if c not in broken and c.endConnector in feedthrough[c.endElement]:
                 edges.setdefault(c.startElement, set()).add(c.endElement)
         return edges
 

@@ -46,6 +46,7 @@ class BlockSlave(Fmi2Slave):
         self._rebuild = True        # a parameter changed: the block must be built again
         self._initialized = False
         self._real_names = {}       # value reference -> name, Real variables (the fast get_real)
+        self._real_inputs = {}      # value reference -> name, Real inputs (the fast set_real)
         self._output_names = set()
         self._declare_ports()
 
@@ -70,6 +71,8 @@ class BlockSlave(Fmi2Slave):
                 self.register_variable(variable, nested=False)
                 if port.kind == "Real":
                     self._real_names[variable.value_reference] = port.name
+                    if causality == Causality.input:
+                        self._real_inputs[variable.value_reference] = port.name
                 if causality == Causality.output:
                     self._output_names.add(port.name)
 
@@ -83,6 +86,19 @@ class BlockSlave(Fmi2Slave):
             self._refresh()
         signals = self.signals
         return [signals[name] for name in names]
+
+    def set_real(self, vrs, values):
+        """pythonfmu's set_real without a setter call and a type check per value (a master's hot path: a 3D
+        controller takes 104 inputs per step). Inputs go straight into the signals; anything else (a parameter,
+        a reference that is no Real) takes pythonfmu's checked path, one setter per value."""
+        try:
+            names = [self._real_inputs[vr] for vr in vrs]
+        except KeyError:
+            return super().set_real(vrs, values)
+        self.signals.update(zip(names, map(float, values)))
+        if self.FEEDTHROUGH or not self._initialized:
+            self._stale = True
+        return None
 
     def _write(self, name, value, causality):
         if causality == Causality.parameter:
