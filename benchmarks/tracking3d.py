@@ -159,15 +159,16 @@ def main(argv=None):
     clock = AbaClock(DualArmPlant3DModel.from_parameters(default_signals() | {p.name: p.start for p in plant3d_inputs()}))
     try:
         toml = build(folder)
-        costs = per_fmu(folder, args.stop_time, args.step, clock)
-        cosims, monos = [], []
-        for _ in range(args.repeat):   # interleaved, so that a change of machine load hits both alike
+        cosims, monos, per_step = [], [], []
+        for _ in range(args.repeat):   # interleaved, so that a change of machine load hits all alike
+            per_step.append(per_fmu(folder, args.stop_time, args.step, clock))
             cosims.append(cosimulation(toml, args.stop_time, args.step))
             clock.sample()
             monos.append(monolithic(args.stop_time, args.step, clock))
     finally:
         shutil.rmtree(folder, ignore_errors=True)
     (wall, summary), (mono_wall, parts) = min(cosims, key=lambda r: r[0]), min(monos, key=lambda r: r[0])
+    costs = {name: min(r[name] for r in per_step) for name in NAMES}
     aba = clock.median()
     us = lambda seconds: f"{seconds * 1e6:7.1f} us = {seconds / aba:6.1f} aba"  # noqa: E731
     steps = int(round(args.stop_time / args.step))
