@@ -30,7 +30,7 @@ from components.control import zhao
 from components.control3d import zhao3d
 from components.control3d.nominal import NominalModel3D
 from components.control3d.parameters import Coordinated3DParameters
-from components.errors import SingularConfiguration, require_finite
+from components.errors import InputError, SingularConfiguration, require_finite
 from components.interfaces import (ACCELERATION_3D, ARMS, MAX_JOINTS_3D, POSE_3D, TWIST_3D, WRENCH_3D,
                                    coordinated3d_state_inputs, coordinated3d_wrench_inputs, desired_motion_3d)
 
@@ -84,10 +84,23 @@ class HeldObject:
     V: np.ndarray
 
 
-def body_state(values):
-    """(position (3,), quaternion wxyz (4,), velocity (3,), angular velocity (3,)) from a body's 13 outputs."""
-    values = np.asarray(values, dtype=float)
-    return values[:3], values[3:7], values[7:10], values[10:13]
+QUATERNION_TOLERANCE = 1e-6   # the contract's quaternions are unit (the plant's to 1e-14); far off means miswired
+
+
+def unit_quaternion(quat_wxyz, prefix):
+    """The quaternion inputs `prefix`.qw..qz, normalized; InputError naming them unless their norm is 1 to 1e-6."""
+    norm = float(np.linalg.norm(quat_wxyz))
+    if not abs(norm - 1.0) <= QUATERNION_TOLERANCE:   # also refuses a NaN
+        raise InputError(f"inputs {prefix}.qw, {prefix}.qx, {prefix}.qy, {prefix}.qz are not a unit quaternion: "
+                         f"norm {norm!r} (a connection missing?)")
+    return np.asarray(quat_wxyz, dtype=float) / norm
+
+
+def body_state(signals, body):
+    """(position (3,), unit quaternion wxyz (4,), velocity (3,), angular velocity (3,)) of `body` ('base', 'object')
+    from its 13 measured outputs."""
+    values = np.asarray(_BODY[body](signals), dtype=float)
+    return values[:3], unit_quaternion(values[3:7], body), values[7:10], values[10:13]
 
 
 def law_terms(terms, held, target, cond_grasp, condition_max):
@@ -124,9 +137,9 @@ def grasp_condition(target):
 
 
 def rotation(quat_wxyz):
-    """Rotation matrix (body to I) of a quaternion (qw, qx, qy, qz)."""
+    """Rotation matrix (body to I) of a unit quaternion (qw, qx, qy, qz)."""
     qw, qx, qy, qz = quat_wxyz
-    return pin.Quaternion(qw, qx, qy, qz).normalized().toRotationMatrix()
+    return pin.Quaternion(qw, qx, qy, qz).toRotationMatrix()
 
 
 class CoordinatedControl3D:
@@ -155,10 +168,10 @@ class CoordinatedControl3D:
     def state(self, signals):
         """(q, v) of the controller's model from the measured plant outputs."""
         joints = (self._read_angles(signals), self._read_rates(signals))
-        return self.nominal.configuration(body_state(_BODY["base"](signals)), joints)
+        return self.nominal.configuration(body_state(signals, "base"), joints)
 
     def held_object(self, signals):
-        p_c, quat, v_c, omega = body_state(_BODY["object"](signals))
+        p_c, quat, v_c, omega = body_state(signals, "object")
         return HeldObject(p_c, rotation(quat), np.concatenate((v_c, omega)))
 
     def law(self, signals):
@@ -208,7 +221,7 @@ class CoordinatedControl3D:
         """
         held = self.held_object(signals) if held is None else held
         d = np.array(_read_desired(signals), dtype=float)
-        desired = (d[:3], rotation(d[3:7]), d[7:13], d[13:19])
+        desired = (d[:3], rotation(unit_quaternion(d[3:7], "xd")), d[7:13], d[13:19])
         gains = self.params.gains
         return zhao3d.servo_acceleration(desired, (held.p_c, held.R, held.V), (gains.kp, gains.kv))
 

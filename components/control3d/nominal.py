@@ -87,7 +87,7 @@ class NominalModel3D:
         the origin: no robot term depends on them (the object is a separate subtree of the model).
         """
         position, (qw, qx, qy, qz), velocity, omega = base
-        quaternion = pin.Quaternion(qw, qx, qy, qz).normalized()
+        quaternion = pin.Quaternion(qw, qx, qy, qz)   # unit (checked by the block)
         rotation = quaternion.toRotationMatrix()
         q, v = self._q.copy(), self._v.copy()
         q[:3] = position - rotation @ self.base_com

@@ -152,3 +152,15 @@ def test_trajectory_fmu_outputs_are_exact_derivatives(open_fmu, fmus):
     assert np.abs(omega - np.column_stack([rows[f"xd.w{c}"][1:-1] for c in "xyz"])).max() < 1e-7
     assert rows["xd.x"][0] == pytest.approx(2.05) and rows["xd.vx"][0] == 0.0   # e0 of the paper's kind, at rest
     assert 2 * math.acos(rows["xd.qw"][0]) == pytest.approx(0.1)
+
+
+def test_a_zero_quaternion_input_is_an_error_naming_it(open_fmu, fmus, states):
+    """An unconnected attitude (0, 0, 0, 0) is refused, naming the four inputs, not turned into NaN torques."""
+    plant = open_fmu(fmus["DualArmPlant3D"], parameters=states["at rest"][0])
+    ctrl = open_fmu(fmus["CoordinatedController3D"])
+    ctrl.set({**controller_inputs(plant.outputs(STATE)), "xd.qw": 0.0})
+    with pytest.raises(FmuCallError) as failure:
+        ctrl.get("arm1.tau1")
+    assert failure.value.status == "error"
+    assert any("InputError" in m and "xd.qw, xd.qx, xd.qy, xd.qz are not a unit quaternion" in m
+               for _, m in failure.value.log)
