@@ -88,11 +88,14 @@ class BlockSlave(Fmi2Slave):
         return [signals[name] for name in names]
 
     def set_real(self, vrs, values):
-        """pythonfmu's set_real without a setter call per value where every reference is a Real input (the hot path)."""
-        inputs = self._real_inputs
-        if not all(vr in inputs for vr in vrs):   # parameters, or a wrong reference: the checked way
+        """pythonfmu's set_real without a setter call and a type check per value (a master's hot path: a 3D
+        controller takes 104 inputs per step). Inputs go straight into the signals; anything else (a parameter,
+        a reference that is no Real) takes pythonfmu's checked path, one setter per value."""
+        try:
+            names = [self._real_inputs[vr] for vr in vrs]
+        except KeyError:
             return super().set_real(vrs, values)
-        self.signals.update(zip([inputs[vr] for vr in vrs], map(float, values)))
+        self.signals.update(zip(names, map(float, values)))
         if self.FEEDTHROUGH or not self._initialized:
             self._stale = True
 
