@@ -13,6 +13,7 @@ only instances finishing at t_{k+1} see each other's new outputs.
 """
 from system import graph
 from system.master import CallFailed, Master, get_outputs, set_inputs
+from system.propagation import LoopBlock
 
 
 class GaussSeidel(Master):
@@ -34,10 +35,12 @@ class GaussSeidel(Master):
             set_inputs(inst, inst.sets_other)
             status = inst.do_step(inst.slave.component, t, inst.step_size, 1)
             if status > 1:
-                raise CallFailed(inst, "fmi2DoStep", status)
+                raise CallFailed(inst, inst.calls.name("DoStep"), status)
             if inst.stepMultiple == 1:
                 get_outputs(inst)
-        for inst in self.schedule.communicating_at(k + 1):
-            if inst.sets_ft or inst.stepMultiple > 1:
-                set_inputs(inst, inst.sets_ft)
-                get_outputs(inst)
+        for item in self.schedule.communicating_at(k + 1):
+            if isinstance(item, LoopBlock):
+                item.solve("sets_ft")
+            elif item.sets_ft or item.stepMultiple > 1:
+                set_inputs(item, item.sets_ft)
+                get_outputs(item)

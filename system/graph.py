@@ -104,23 +104,48 @@ def _cycle_in(component, edges):
     return path[path.index(path[-1]):]
 
 
+def loops_with_tears(description, models, initial=False, candidates=None):
+    """The algebraic loops of one mode, each {"text", "members", "variables", "tears"}.
+
+    `tears` are output variables of the loop (among `candidates`, default any output) whose values,
+    taken as known, leave the loop acyclic (`system.loops.choose_tears`); `members` its instances.
+    """
+    from system.loops import choose_tears
+    edges = variable_graph(description, models, initial)
+    found = []
+    for loop in _loops(edges):
+        members = set(loop["variables"])
+        inside = {a: {b for b in targets if b in members} for a, targets in edges.items() if a in members}
+        outputs = [n for n in loop["variables"] if _is_output(n, models) and (candidates is None or n in candidates)]
+        found.append(dict(loop, tears=choose_tears(sorted(members), inside, outputs)))
+    return found
+
+
 def algebraic_loops(description, models):
-    """One text per algebraic loop, naming its instances and variables in cycle order."""
+    """One text per algebraic loop (step and initialization mode), naming its instances and variables."""
     texts, seen = [], set()
     for initial in (False, True):
-        edges = variable_graph(description, models, initial)
-        nodes = sorted(set(edges) | {n for targets in edges.values() for n in targets})
-        for component in strongly_connected(nodes, edges):
-            if (len(component) == 1 and component[0] not in edges.get(component[0], ())) \
-                    or frozenset(component) in seen:
-                continue
-            seen.add(frozenset(component))
-            cycle = _cycle_in(component, edges)
-            instances = sorted({n.split(".", 1)[0] for n in cycle})
-            texts.append(("in initialization mode, " if initial else "")
-                         + f"instances {', '.join(instances)} through {' -> '.join(cycle)}"
-                         + " (break it with break_loops = [\"a.y -> b.u\"])")
+        for loop in _loops(variable_graph(description, models, initial)):
+            if frozenset(loop["variables"]) not in seen:
+                seen.add(frozenset(loop["variables"]))
+                texts.append(("in initialization mode, " if initial else "")
+                             + f"instances {', '.join(sorted(loop['members']))} through {loop['text']}")
     return texts
+
+
+def _loops(edges):
+    """The cyclic strongly connected components of a variable graph: text (one cycle), variables, members."""
+    nodes = sorted(set(edges) | {n for targets in edges.values() for n in targets})
+    for component in strongly_connected(nodes, edges):
+        if len(component) == 1 and component[0] not in edges.get(component[0], ()):
+            continue
+        yield {"text": " -> ".join(_cycle_in(component, edges)), "variables": sorted(component),
+               "members": {n.split(".", 1)[0] for n in component}}
+
+
+def _is_output(name, models):
+    instance, variable = name.split(".", 1)
+    return any(v.name == variable and v.causality == "output" for v in models[instance].modelVariables)
 
 
 def instance_order(names, edges):

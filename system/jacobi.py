@@ -5,7 +5,8 @@ then are values exchanged at t_{k+1} (`Master._propagate`, feedthrough order).
 This is what libcosim's fixed-step algorithm does, except that libcosim reads
 a feedthrough output before setting the input it depends on (one step late).
 """
-from system.master import CallFailed, Master, get_outputs, set_inputs
+from system import propagation
+from system.master import CallFailed, Master, set_inputs
 
 
 class Jacobi(Master):
@@ -17,8 +18,5 @@ class Jacobi(Master):
             set_inputs(inst, inst.sets_other)
             status = inst.do_step(inst.slave.component, t, inst.step_size, 1)
             if status > 1:
-                raise CallFailed(inst, "fmi2DoStep", status)
-        for inst in self.schedule.communicating_at(k + 1):
-            if inst.sets_ft:  # most instances have no feedthrough: skip the empty call
-                set_inputs(inst, inst.sets_ft)
-            get_outputs(inst)
+                raise CallFailed(inst, inst.calls.name("DoStep"), status)
+        propagation.evaluate(self.schedule.communicating_at(k + 1))

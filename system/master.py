@@ -10,45 +10,18 @@ visited in topological order of the *feedthrough* graph (an edge a -> b for
 each connection into an input on which some output of b depends, from
 `ModelStructure/Outputs`). Each sets those inputs, then its outputs are read,
 so a direct-feedthrough block (e.g. a controller whose output depends on its
-input) adds no step of delay. Inputs no output depends on are set just before
-the instance's next fmi2DoStep.
+input) adds no step of delay; an algebraic loop of that graph is solved there
+(`system.propagation`). Inputs no output depends on are set just before the
+instance's next doStep. FMI 2 and FMI 3 instances mix: `system.fmi_api` makes
+each call in the instance's version.
 """
-from fmpy.fmi2 import fmi2Terminated
-
-from system import graph
+from system import propagation
 from system.errors import FmuFault
 from system.multirate import Schedule
+from system.propagation import CallFailed, get_outputs, set_inputs  # noqa: F401  (the algorithms' imports)
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
-
-
-class CallFailed(Exception):
-    """Raised inside the hot loop; `Master` turns it into an `FmuFault` with the time."""
-
-    def __init__(self, instance, call, status):
-        super().__init__(instance, call, status)
-        self.instance, self.call, self.status = instance, call, status
-
-
-def set_inputs(inst, batches):
-    """Gather each batch's values from the store and hand them to one fmi2SetXxx."""
-    for pairs, source, ct_values, store, index, values, function, component, vr, n, call in batches:
-        if pairs is None:
-            store.take(index, out=values)
-        else:
-            for destination, slot in pairs:
-                ct_values[destination] = source[slot]
-        status = function(component, vr, n, ct_values)
-        if status > WARNING:
-            raise CallFailed(inst, call, status)
-
-
-def get_outputs(inst):
-    """One fmi2GetXxx per type, written straight into the stores."""
-    for function, component, vr, n, values, call in inst.gets:
-        status = function(component, vr, n, values)
-        if status > WARNING:
-            raise CallFailed(inst, call, status)
+LOOP_TOLERANCE, LOOP_ITERATIONS = 1e-12, 50   # defaults of [experiment] loop_tolerance, loop_iterations
 
 
 class Master:
@@ -72,27 +45,19 @@ class Master:
         self.h = description.baseStepSize
         self.k = 0
         self.state = "instantiated"
-        names = [i.name for i in self.instances]
-        self.propagation = self._ordered(graph.instance_order(names, self._edges(initial=False)))
-        self.init_order = self._ordered(graph.instance_order(names, self._edges(initial=True)))
+        settings = (getattr(description, "loopTolerance", None) or LOOP_TOLERANCE,
+                    getattr(description, "loopIterations", None) or LOOP_ITERATIONS)
+        self.propagation = propagation.plan(description, models, wiring, False, settings)
+        self.init_order = propagation.plan(description, models, wiring, True, settings)
+        for block in self.loops():
+            block.clock = lambda: self.time(self.k)
         self.schedule = Schedule(self.instances, self.propagation, self.stepping_order())
         for inst in self.instances:
             inst.step_size = inst.stepMultiple * self.h
 
-    def _edges(self, initial):
-        """Instance edges a -> b for unbroken connections into b's feedthrough inputs."""
-        edges, broken = {}, set(self.description.loopBreaks)
-        if not initial and self.description.feedthrough == "sampled":
-            return edges
-        # Once per instance, not per connection: a 100-connection system (tracking3d) spent 0.1 s here per run.
-        feedthrough = {name: graph.feedthrough_inputs(md, initial) for name, md in self.models.items()}
-        for c in self.description.connections:
-            if c not in broken and c.endConnector in feedthrough[c.endElement]:
-                edges.setdefault(c.startElement, set()).add(c.endElement)
-        return edges
-
-    def _ordered(self, names):
-        return [self.wiring.instances[n] for n in names]
+    def loops(self):
+        """The algebraic loops of both plans (`propagation.LoopBlock`)."""
+        return [i for i in self.propagation + self.init_order if isinstance(i, propagation.LoopBlock)]
 
     def stepping_order(self):
         """Order in which instances call fmi2DoStep within a step (irrelevant for Jacobi)."""
@@ -103,27 +68,25 @@ class Master:
         return self.t0 + k * self.h
 
     def initialize(self, stop_time):
-        """FMI 2 initialization: setup, start values, init mode, propagation, exit, first row."""
+        """Initialization: setup, start values, initialization mode, propagation, exit, first row."""
         assert self.state == "instantiated", self.state
         self.state = "initializing"
         for inst in self.instances:
-            self._call(inst, "fmi2SetupExperiment", inst.slave.setupExperiment, None, self.t0, stop_time)
+            self._call(inst, inst.calls.name("SetupExperiment"), inst.calls.setup, self.t0, stop_time)
             self._bind_parameters(inst)
         for inst in self.instances:
-            self._call(inst, "fmi2EnterInitializationMode", inst.slave.enterInitializationMode)
+            self._call(inst, inst.calls.name("EnterInitializationMode"), inst.calls.enter_initialization)
         self._guarded(self._initial_propagation)
         for inst in self.instances:
-            self._call(inst, "fmi2ExitInitializationMode", inst.slave.exitInitializationMode)
+            self._call(inst, inst.calls.name("ExitInitializationMode"), inst.calls.exit_initialization)
             inst.initialized = True
         self._guarded(self._propagate, self.propagation)
         self.state = "initialized"
         self.recorder.record(0, self.time(0), self.wiring)
 
     def _initial_propagation(self):
-        """Outputs to inputs in InitialUnknowns dependency order, then the remaining inputs."""
-        for inst in self.init_order:
-            set_inputs(inst, inst.init_ft)
-            get_outputs(inst)
+        """Outputs to inputs in InitialUnknowns dependency order (loops solved), then the remaining inputs."""
+        propagation.evaluate(self.init_order, "init_ft")
         for inst in self.instances:
             set_inputs(inst, inst.init_other)
 
@@ -133,16 +96,11 @@ class Master:
         variables = {v.name: v for v in self.models[inst.name].modelVariables}
         for name, value in component.parameterBindings.items():
             v = variables[name]
-            setter = {"Real": inst.slave.setReal, "Integer": inst.slave.setInteger,
-                      "Boolean": inst.slave.setBoolean, "String": inst.slave.setString}[v.type]
-            cast = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[v.type]
-            self._call(inst, f"fmi2Set{v.type}", setter, [v.valueReference], [cast(value)])
+            self._call(inst, inst.calls.name(f"Set{v.type}"), inst.calls.set_value, v, value)
 
     def _propagate(self, order):
-        """Communication point update (module docstring): feedthrough inputs, then outputs."""
-        for inst in order:
-            set_inputs(inst, inst.sets_ft)
-            get_outputs(inst)
+        """Communication point update (module docstring): feedthrough inputs, then outputs; loops solved."""
+        propagation.evaluate(order)
 
     def step(self):
         """Advance one base step; record the new communication point. Returns t_{k+1}."""
@@ -178,10 +136,7 @@ class Master:
         self.state = "failed"
         terminated = None
         if status == DISCARD:
-            try:
-                terminated = inst.slave.getBooleanStatus(fmi2Terminated)
-            except Exception:  # fmi2GetBooleanStatus is optional; many FMUs refuse it
-                terminated = None
+            terminated = inst.calls.terminated_after_discard()
         log = list(inst.log.lines) + ([detail] if detail and not inst.log.lines else [])
         return FmuFault(inst.name, call, self.time(self.k), status, log, terminated)
 
@@ -196,7 +151,7 @@ class Master:
         for inst in self.instances:
             if inst.status < ERROR and inst.initialized:
                 try:
-                    inst.slave.terminate()
+                    inst.calls.terminate()
                 except Exception:  # terminating is best effort once a run has failed
                     pass
         self.state = "terminated"

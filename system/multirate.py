@@ -15,8 +15,9 @@ class Schedule:
     Parameters
     ----------
     instances : list of Instance
-    propagation : list of Instance
-        Feedthrough order (may repeat instances, see `graph.instance_order`).
+    propagation : list of Instance and LoopBlock
+        Feedthrough order (may repeat instances, see `graph.instance_order`; a loop's members sweep
+        together, `propagation.LoopBlock`).
     stepping : list of Instance
         Order of the doSteps (Gauss-Seidel order; any order for Jacobi).
     """
@@ -25,7 +26,19 @@ class Schedule:
         self.period = math.lcm(*[i.stepMultiple for i in instances]) if instances else 1
         self.stepping = [[i for i in stepping if p % i.stepMultiple == 0] for p in range(self.period)]
         self.active = [frozenset(i for i in instances if p % i.stepMultiple == 0) for p in range(self.period)]
-        self.propagation = [[i for i in propagation if i in self.active[p]] for p in range(self.period)]
+        self.propagation = [self._at_phase(propagation, self.active[p]) for p in range(self.period)]
+
+    @staticmethod
+    def _at_phase(propagation, active):
+        items = []
+        for item in propagation:
+            if hasattr(item, "phase"):   # a loop: the members communicating at this phase
+                item = item.phase(active)
+                if item is not None:
+                    items.append(item)
+            elif item in active:
+                items.append(item)
+        return items
 
     def stepping_at(self, k):
         """Instances that call fmi2DoStep from t_k."""

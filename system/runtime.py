@@ -26,10 +26,12 @@ from pathlib import Path
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.fmi3 import FMU3Slave
 from fmpy import calloc, free
 from fmpy.logging import addLoggerProxy
 
 from system import pythonfmu_compat
+from system.fmi_api import fmi_version
 
 LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 LEVELS = (logging.INFO, logging.WARNING, logging.WARNING, logging.ERROR, logging.CRITICAL, logging.INFO)
@@ -68,6 +70,10 @@ class InstanceLog:
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         self.callbacks.componentEnvironment = ctypes.c_void_p(self.environment)
         addLoggerProxy(ctypes.byref(self.callbacks))
+
+    def receive_fmi3(self, environment, status, category, message):
+        """FMI 3's logger: one callback per instance (fmpy wraps it), the message already formatted."""
+        self.receive(status, (message or b"").decode("utf-8", "replace"))
 
     def receive(self, status, message):
         label = LABELS[status] if 0 <= status < len(LABELS) else str(status)
@@ -123,12 +129,14 @@ class Session:
         return self.unpack(path).modelDescription
 
     def instantiate(self, path, instance):
-        """Instantiate `path` as `instance`; returns (FMU2Slave, InstanceLog)."""
+        """Instantiate `path` as `instance` (FMI 2 or FMI 3 co-simulation); returns (slave, InstanceLog)."""
         unpacked = self.unpack(path)
         md = unpacked.modelDescription
         if md.coSimulation is None:
-            raise ValueError(f"{instance}: {path.name} does not support FMI 2 co-simulation")
-        slave = unpacked.idle.pop() if unpacked.idle else FMU2Slave(
+            raise ValueError(f"{instance}: {Path(path).name} does not support co-simulation")
+        version = fmi_version(md)
+        kind = FMU3Slave if version == 3 else FMU2Slave
+        slave = unpacked.idle.pop() if unpacked.idle else kind(
             guid=md.guid, unzipDirectory=unpacked.directory,
             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance)
         slave.instanceName = instance
@@ -136,9 +144,13 @@ class Session:
         if slave.unfixed:
             pythonfmu_compat.prepare(slave, unpacked.directory, str(unpacked.path))
         log = InstanceLog(instance)
-        slave.instantiate(callbacks=log.callbacks, loggingOn=True)
+        if version == 3:
+            slave.instantiate(loggingOn=True, logMessage=log.receive_fmi3)
+        else:
+            slave.instantiate(callbacks=log.callbacks, loggingOn=True)
         slave.log = log   # the callbacks must live as long as the instance
         slave.unpacked = unpacked
+        slave.free = slave.fmi3FreeInstance if version == 3 else slave.fmi2FreeInstance
         return slave, log
 
     def release(self, slave, fatal=False):
@@ -151,7 +163,7 @@ class Session:
             self._abandoned.append(slave)
             return
         try:
-            slave.fmi2FreeInstance(slave.component)
+            slave.free(slave.component)
         finally:
             slave.component = None
             slave.unpacked.idle.append(slave)
