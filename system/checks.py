@@ -2,12 +2,16 @@
 
 Every check appends plain-English problems that name the connection,
 instance or variable; `check` raises one `WiringError` listing them all.
+Parameter values are read by their variable's type (`system.values`), the
+run's times by `system.experiment`'s rule.
 """
+import difflib
 from collections import Counter
 
-from system import graph
+from system import experiment, graph, scenarios
 from system.description import match_recorded
 from system.errors import WiringError
+from system.values import bounds_problem, typed_value
 
 SETTABLE_CAUSALITIES = ("parameter", "input")
 TRANSFERABLE = ("Real", "Integer", "Boolean")
@@ -30,6 +34,10 @@ def load_models(description, session):
             models[component.name] = session.model_description(path)
         except Exception as err:  # fmpy raises bare Exceptions for unreadable FMUs
             problems.append(f"instance {component.name}: cannot read {path.name}: {err}")
+            continue
+        if models[component.name].coSimulation is None:
+            problems.append(f"instance {component.name}: {path.name} is not a co-simulation FMU")
+            del models[component.name]
     return models, problems
 
 
@@ -52,8 +60,16 @@ def _lookup(variables, instance, name, where):
         return None, f"{where}: unknown instance {instance!r}"
     variable = variables[instance].get(name)
     if variable is None:
-        return None, f"{where}: instance {instance!r} has no variable {name!r}"
+        return None, f"{where}: instance {instance!r} has no variable {name!r}{suggest(name, variables[instance])}"
     return variable, None
+
+
+def suggest(name, names):
+    """ " (did you mean 'gain.kp'?)" for a misspelt or case-changed name, "" when nothing is close."""
+    lowered = name.lower()
+    close = [n for n in names if n.lower() == lowered or n.lower().rpartition(".")[2] == lowered]
+    close += [n for n in difflib.get_close_matches(name, list(names), n=3, cutoff=0.75) if n not in close]
+    return f" (did you mean {' or '.join(repr(n) for n in close[:3])}?)" if close else ""
 
 
 def check_connections(description, variables):
@@ -87,13 +103,13 @@ def _pair_problems(c, start, end):
         problems.append(f"connection '{c}': type mismatch, {start.type} -> {end.type}")
     elif start.type not in TRANSFERABLE:
         problems.append(f"connection '{c}': {start.type} connections are not supported")
-    unit_a, unit_b = _unit(start), _unit(end)
+    unit_a, unit_b = unit_of(start), unit_of(end)
     if unit_a and unit_b and unit_a != unit_b:
         problems.append(f"connection '{c}': unit mismatch, {unit_a!r} -> {unit_b!r}")
     return problems
 
 
-def _unit(variable):
+def unit_of(variable):
     """The declared unit (own or via its declared type), or None."""
     if variable.unit:
         return variable.unit
@@ -108,22 +124,34 @@ def settable(variable):
 
 
 def check_parameters(description, variables):
-    """Parameter bindings that name no variable or one that cannot be set."""
+    """Parameter bindings that name no variable, one that cannot be set, or a value not of its type."""
     problems = []
     for component in description.elements:
-        for name in component.parameterBindings:
+        if component.name not in variables:
+            continue  # its FMU is missing: already reported once
+        for name, value in component.parameterBindings.items():
             variable, problem = _lookup(variables, component.name, name, f"parameter {component.name}.{name}")
-            if component.name not in variables:
-                continue  # its FMU is missing: already reported once
             if problem:
                 problems.append(problem)
             elif not settable(variable):
                 problems.append(f"parameter {component.name}.{name} is not settable "
                                 f"(causality {variable.causality}, variability {variable.variability})")
-            elif variable.type == "String" and not isinstance(component.parameterBindings[name], str):
-                problems.append(f"parameter {component.name}.{name} is a String, got "
-                                f"{component.parameterBindings[name]!r}")
+            else:
+                problems += _value_problems(f"{component.name}.{name}", variable, value)
     return problems
+
+
+def _value_problems(qualified, variable, value):
+    """The value bound to `variable` read by its type, and checked against its declared bounds."""
+    try:
+        typed = typed_value(variable.type, value)
+    except ValueError as err:
+        return [f"parameter {qualified} ({variable.type}): {err}"]
+    if variable.type in ("Real", "Integer", "Enumeration"):
+        problem = bounds_problem(variable, typed)
+        if problem:
+            return [f"parameter {qualified} ({variable.type}) {problem}"]
+    return []
 
 
 def check_settings(description, variables):
@@ -132,8 +160,10 @@ def check_settings(description, variables):
     problems, names = [], [c.name for c in description.elements]
     if description.algorithm not in ALGORITHMS:
         problems.append(f"algorithm {description.algorithm!r} is unknown; known: {', '.join(ALGORITHMS)}")
-    if not description.baseStepSize > 0:
-        problems.append(f"base step must be > 0, got {description.baseStepSize!r}")
+    problems += experiment.problems(description)
+    if description.scenario is not None and description.scenario not in scenarios.known():
+        problems.append(f"scenario {description.scenario!r}: no module system/scenarios/{description.scenario}.py "
+                        f"(known: {', '.join(scenarios.known())})")
     for c in description.elements:
         if not isinstance(c.stepMultiple, int) or c.stepMultiple < 1:
             problems.append(f"instance {c.name}: step multiple must be an integer >= 1, got {c.stepMultiple!r}")
@@ -151,3 +181,4 @@ def check_settings(description, variables):
     _, unmatched = match_recorded(description.recorded, qualified)
     problems += [f"record: pattern {p!r} matches no variable" for p in unmatched]
     return problems
+

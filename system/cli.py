@@ -2,29 +2,76 @@
 
     python -m system run NAME [--stop-time T] [--step H] [--algorithm jacobi|gauss-seidel]
                               [--out DIR] [--set inst.var=value ...] [--case N]
-    python -m system validate          # fmpy's validate_fmu on every FMU in fmus/
-    python -m system list              # the systems in system/systems/
+    python -m system describe NAME|PATH|FMU [PATTERN]   # instances, parameters, inputs, outputs
+    python -m system validate [FMU ...]  # fmpy's validate_fmu (default: every FMU in fmus/)
+    python -m system list                # the systems in system/systems/
     python -m system export NAME --ssp FILE.ssp
-    python -m system campaign NAME --runs N [--seed S] [--vary INST.PARAM=DIST ...] [--scheduler ADDRESS]
-                                   [--workers K] [--serial] [--out DIR] [--stop-time T] [--step H]
+    python -m system campaign NAME --runs N [--seed S] [--vary INST.PARAM=DIST ...]
+                                   [--scheduler ADDRESS | --serial | --workers K] [--out DIR] [--stop-time T] [--step H]
 
 NAME is a system of system/systems/ or the path of a .toml, .ssd or .ssp
-file. Expected errors (bad description, wiring, FMU fault) print one message
-naming the culprit and exit non-zero, without a traceback: 2 for a bad
-description or wiring, 3 for an FMU fault, 130 for Ctrl-C, 1 for validation
-problems.
+file. Every input is checked before anything runs; a bad one prints one
+message naming the culprit and exits non-zero, without a traceback. Exit
+codes: 0 done, 1 validation problems (`validate`), 2 a bad description, wiring,
+value or argument (nothing run), 3 an FMU fault (results up to it kept), 70 an
+internal error (a bug: one line, the traceback in a log file), 130 Ctrl-C
+(143 SIGTERM): stopped at a communication point, results so far kept.
 """
 import argparse
 import json
 import logging
+import math
+import os
 import sys
+import tempfile
+import time
+import traceback
 from pathlib import Path
 
 import system
-from system import scenarios
+from system import interrupt, scenarios
 from system.algorithms import ALGORITHMS
-from system.description import FMU_FOLDER, parse_value
-from system.errors import DescriptionError, FmuFault, Interrupted, WiringError
+from system.description import FMU_FOLDER
+from system.errors import DescriptionError, FmuFault, Interrupted, UsageError, WiringError
+from system.values import CommandLineText
+
+INTERNAL_ERROR = 70   # sysexits.h EX_SOFTWARE
+
+
+def finite_seconds(text):
+    """argparse type: a finite number (seconds)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number of seconds, got {text!r}")
+    return value
+
+
+def integer_at_least(low):
+    """argparse type: an integer >= low."""
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be an integer >= {low}, got {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"must be an integer >= {low}, got {value}")
+        return value
+    parse.__name__ = f"integer >= {low}"
+    return parse
+
+
+def add_experiment_options(parser):
+    """Options that override the description's experiment (shared by run and campaign)."""
+    parser.add_argument("--stop-time", type=finite_seconds, help="stop time in s (default: the description's)")
+    parser.add_argument("--step", type=finite_seconds, help="base communication step in s")
+    parser.add_argument("--algorithm", choices=sorted(ALGORITHMS))
+
+
+def experiment_overrides(args):
+    return {"stop_time": args.stop_time, "step": args.step, "algorithm": args.algorithm}
 
 
 def build_parser():
@@ -33,85 +80,129 @@ def build_parser():
     commands = parser.add_subparsers(dest="command", required=True)
     run = commands.add_parser("run", help="run a system")
     run.add_argument("name", help="system name or .toml/.ssd/.ssp path")
-    run.add_argument("--stop-time", type=float)
-    run.add_argument("--step", type=float, help="base communication step")
-    run.add_argument("--algorithm", choices=sorted(ALGORITHMS))
+    add_experiment_options(run)
     run.add_argument("--out", type=Path, help="output folder (default: out/NAME)")
     run.add_argument("--set", action="append", default=[], metavar="INST.VAR=VALUE", help="bind a parameter")
     run.add_argument("--case", help="scenario variant (see the system's scenario module)")
-    commands.add_parser("validate", help="validate every FMU in fmus/")
+    describe = commands.add_parser("describe", help="instances, parameters, inputs and outputs of a system or FMU")
+    describe.add_argument("name", help="system name, .toml/.ssd/.ssp path or .fmu path")
+    describe.add_argument("pattern", nargs="?", help="only INSTANCE.VARIABLE matching this (shell wildcards)")
+    validate = commands.add_parser("validate", help="validate FMUs (default: every FMU in fmus/)")
+    validate.add_argument("paths", nargs="*", type=Path, metavar="FMU")
     commands.add_parser("list", help="list the systems")
     export = commands.add_parser("export", help="export a system as SSP")
     export.add_argument("name")
-    export.add_argument("--ssp", type=Path, required=True, help="archive to write")
-    campaign = commands.add_parser("campaign", help="many runs with perturbed parameters, on Dask")
-    campaign.add_argument("name", help="system name or .toml/.ssd/.ssp path")
-    campaign.add_argument("--runs", type=int, required=True)
-    campaign.add_argument("--seed", type=int, default=0)
-    campaign.add_argument("--vary", action="append", default=[], metavar="INST.PARAM=DIST",
-                          help="e.g. plant.base.mass=normal(100,5), controller.*.mass=scale(uniform(0.9,1.1))")
-    campaign.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
-    campaign.add_argument("--workers", type=int, default=2, help="worker processes of the local cluster")
-    campaign.add_argument("--serial", action="store_true", help="run in this process, without Dask")
-    campaign.add_argument("--out", type=Path, help="output folder (default: out/NAME-campaign)")
-    campaign.add_argument("--stop-time", type=float)
-    campaign.add_argument("--step", type=float, help="base communication step")
+    export.add_argument("--ssp", type=Path, required=True, help="archive to write (.ssp)")
+    from system.campaign_cli import add_campaign_parser
+    add_campaign_parser(commands)
     return parser
 
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(name)s: %(message)s")
+    from system.campaign_cli import cmd_campaign
+    commands = {"run": cmd_run, "describe": cmd_describe, "validate": cmd_validate, "list": cmd_list,
+                "export": cmd_export, "campaign": cmd_campaign}
     try:
-        commands = {"run": cmd_run, "validate": cmd_validate, "list": cmd_list, "export": cmd_export,
-                    "campaign": cmd_campaign}
         return commands[args.command](args)
-    except (DescriptionError, WiringError) as err:
+    except (DescriptionError, WiringError, UsageError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     except Interrupted as err:
-        print(f"{err}; results kept", file=sys.stderr)
-        return 130
+        kept = getattr(err, "result", None)
+        where = f"; {len(kept.data)} rows kept in {kept.out_dir}" if kept is not None and kept.out_dir else ""
+        print(f"{err}{where}", file=sys.stderr)
+        return 128 + err.signal
     except FmuFault as err:
         print(f"FMU fault: {err}", file=sys.stderr)
         out = getattr(getattr(err, "result", None), "out_dir", None)
         if out is not None:
             print(f"results up to t={err.time:.9g} kept in {out}", file=sys.stderr)
         return 3
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:   # `... | head`: the reader left; say nothing more
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
+    except Exception as err:  # a bug: one line for the user, the traceback in a file
+        return internal_error(err, argv)
+
+
+def internal_error(err, argv):
+    """Report an unexpected exception in one line, with the traceback written to a log file."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    log = Path(tempfile.gettempdir()) / f"dualarm-system-error-{stamp}-{os.getpid()}.log"
+    command = " ".join(sys.argv if argv is None else ["python -m system", *argv])
+    try:
+        log.write_text(f"{command}\n{sys.version}\n\n{traceback.format_exc()}")
+        where = f"; the traceback is in {log}"
+    except OSError:
+        where = ""
+    print(f"internal error (a bug, please report it): {type(err).__name__}: {err}{where}", file=sys.stderr)
+    return INTERNAL_ERROR
+
+
+def parse_assignments(items, option="--set"):
+    """{"inst.var": CommandLineText} from INST.VAR=VALUE items; a name given twice is refused."""
+    bound = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or "." not in name:
+            raise UsageError(f"{option} {item!r}: expected INSTANCE.VARIABLE=VALUE")
+        if name in bound and bound[name] != value:
+            raise UsageError(f"{option} {name} given twice ({bound[name]!r} and {value!r})")
+        bound[name] = CommandLineText(value)
+    return bound
 
 
 def cmd_run(args):
     description = system.load_system(args.name)
-    overrides = {"stop_time": args.stop_time, "step": args.step, "algorithm": args.algorithm}
+    overrides = experiment_overrides(args)
     if args.case is not None:
         variant = scenarios.variant(description.scenario, args.case)
         description = description.with_overrides(variant.get("parameters", {}))
         for key in ("stop_time", "step", "algorithm"):
             overrides[key] = overrides[key] if overrides[key] is not None else variant.get(key)
-    for item in args.set:
-        name, sep, value = item.partition("=")
-        if not sep:
-            raise DescriptionError(f"--set {item!r}: expected INST.VAR=VALUE")
-        description.set_parameter(name.strip(), parse_value(value))
+    for name, value in parse_assignments(args.set).items():
+        description.set_parameter(name, value)
     out = args.out or Path("out") / (description.name + (f"-case{args.case}" if args.case else ""))
-    result = system.run(description, out_dir=out, progress=True, **overrides)
+    with interrupt.stop_requests():
+        result = system.run(description, out_dir=out, progress=True, **overrides)
+        stopped = interrupt.requested()
     s = result.summary
     print(f"{description.name}: {s['status']}, {s['steps']} steps to t={s['end_time']:.9g} "
           f"in {s['wall_time']:.3f} s (real-time factor {s['real_time_factor']:.3g}); results in {out}")
     if "metrics" in s:
         print(json.dumps(s["metrics"], indent=2, default=str))
+    if stopped:
+        print(f"interrupted after the last step (t = {s['end_time']:.9g}): the results are complete",
+              file=sys.stderr)
+        return 128 + stopped
+    return 0
+
+
+def cmd_describe(args):
+    from system.describe import describe
+    for line in describe(args.name, args.pattern):
+        print(line)
     return 0
 
 
 def cmd_validate(args):
     from fmpy.validation import validate_fmu
-    paths = sorted(FMU_FOLDER.glob("*.fmu"))
+    paths = args.paths or sorted(FMU_FOLDER.glob("*.fmu"))
     if not paths:
-        print(f"no FMUs in {FMU_FOLDER}")
+        print(f"no FMUs in {FMU_FOLDER} (build them: python build.py)")
         return 0
     failed = 0
     for path in paths:
-        problems = validate_fmu(str(path))
+        try:
+            problems = validate_fmu(str(path)) if path.is_file() else ["no such file"]
+        except Exception as err:  # fmpy raises bare Exceptions for what is not an FMU at all
+            problems = [f"cannot read it as an FMU: {err}"]
         failed += bool(problems)
         print(f"{path.name}: {'ok' if not problems else f'{len(problems)} problem(s)'}")
         for problem in problems:
@@ -123,7 +214,10 @@ def cmd_list(args):
     for name in system.list_systems():
         try:
             description = system.load_system(name)
-            detail = f"{len(description.elements)} instances, stop {description.defaultExperiment.stopTime:g} s"
+            stop = description.defaultExperiment.stopTime
+            detail = (f"{len(description.elements)} instances, "
+                      f"stop {'from the FMUs' if stop is None else f'{stop:g} s'}, "
+                      f"scenario {description.scenario or '(none)'}")
         except DescriptionError as err:
             detail = f"unreadable: {err}"
         print(f"{name:20s} {detail}")
@@ -136,20 +230,3 @@ def cmd_export(args):
     path = export_ssp(description, args.ssp)
     print(f"wrote {path} ({len(description.elements)} components)")
     return 0
-
-
-def cmd_campaign(args):
-    from system.campaign import campaign
-    if not args.verbose:   # the Dask client logs every connection at INFO
-        logging.getLogger("distributed").setLevel(logging.WARNING)
-    if args.runs < 1:
-        raise DescriptionError(f"--runs must be >= 1, got {args.runs}")
-    description = system.load_system(args.name)
-    out = args.out or Path("out") / f"{description.name}-campaign"
-    table = campaign(description, args.runs, args.vary, seed=args.seed, client=args.scheduler, workers=args.workers,
-                     serial=args.serial, stop_time=args.stop_time, step=args.step, out_dir=out, progress=True)
-    failed = sum(row["status"] != "ok" for row in table.rows)
-    state = "interrupted: " if table.interrupted else ""
-    print(f"{description.name} campaign: {state}{len(table.rows)} of {args.runs} runs done, {failed} failed; "
-          f"table and plots in {out}")
-    return 130 if table.interrupted else 0

@@ -60,10 +60,10 @@ class Connection:
 
 @dataclass
 class DefaultExperiment:
-    """Start and stop time of the run (SSP `ssd:DefaultExperiment`)."""
+    """Start and stop time of the run (SSP `ssd:DefaultExperiment`); None: from the FMUs (`system.experiment`)."""
 
-    startTime: float = 0.0
-    stopTime: float = 1.0
+    startTime: float = None
+    stopTime: float = None
 
 
 @dataclass
@@ -76,8 +76,10 @@ class SystemDescription:
     elements : list of Component
     connections : list of Connection
     defaultExperiment : DefaultExperiment
-    baseStepSize : float
-        Base communication step h; instance i communicates every `stepMultiple` * h.
+    baseStepSize : float or None
+        Base communication step h; instance i communicates every `stepMultiple` * h. None (like a
+        start or stop time left None) is taken from the FMUs' DefaultExperiment when the run is
+        prepared (`system.experiment.resolve`), and said in the log.
     algorithm : str
         A key of `system.master.ALGORITHMS` ("jacobi", "gauss-seidel").
     executionOrder : list of str or None
@@ -93,13 +95,19 @@ class SystemDescription:
         Patterns `instance.variable` with fnmatch wildcards (`plant.*`); empty records every output.
     baseDirectory : Path
         Folder that relative `source` paths are resolved against (then `fmus/`).
+    scenario : str or None
+        The module of `system/scenarios/` that computes this system's metrics and figures, as named
+        by the description (`scenario = "tracking"`); None: generic plots only.
+    experimentSource : list of str
+        Filled when a run is prepared: which of start, stop and step came from the FMUs'
+        DefaultExperiment, and from which (empty when the description gave them all).
     """
 
     name: str
     elements: list = field(default_factory=list)
     connections: list = field(default_factory=list)
     defaultExperiment: DefaultExperiment = field(default_factory=DefaultExperiment)
-    baseStepSize: float = 1e-2
+    baseStepSize: float = None
     algorithm: str = "jacobi"
     executionOrder: list = None
     loopBreaks: list = field(default_factory=list)
@@ -107,6 +115,7 @@ class SystemDescription:
     recorded: list = field(default_factory=list)
     baseDirectory: Path = field(default_factory=Path.cwd)
     scenario: str = None
+    experimentSource: list = field(default_factory=list)
 
     def component(self, name):
         """The component called `name`, or None."""
@@ -121,11 +130,17 @@ class SystemDescription:
         return (self.baseDirectory / source).resolve()
 
     def set_parameter(self, qualified_name, value):
-        """Bind `instance.variable` to `value`; the wiring checks reject names that do not exist."""
-        instance, _, variable = qualified_name.partition(".")
+        """Bind `instance.variable` to `value` (typed, or `values.CommandLineText` read by the variable's type).
+
+        The instance must exist; the variable's name and the value's type are checked against the FMU
+        before anything runs (`system.checks`), every problem named.
+        """
+        instance, _, variable = str(qualified_name).partition(".")
         component = self.component(instance)
         if component is None or not variable:
-            raise DescriptionError(f"--set {qualified_name}: no instance {instance!r} in system {self.name!r}")
+            known = ", ".join(c.name for c in self.elements)
+            raise DescriptionError(f"parameter {qualified_name!r}: no instance {instance!r} in system "
+                                   f"{self.name!r} (instances: {known}); expected INSTANCE.VARIABLE")
         component.parameterBindings[variable] = value
         return self
 
@@ -154,16 +169,3 @@ def match_recorded(patterns, variables):
             unmatched.append(pattern)
         matched.extend(v for v in hits if v not in matched)
     return matched, unmatched
-
-
-def parse_value(text):
-    """Read a `--set` value: true/false, an int, a float, else the string itself."""
-    lowered = text.strip().lower()
-    if lowered in ("true", "false"):
-        return lowered == "true"
-    for kind in (int, float):
-        try:
-            return kind(text)
-        except ValueError:
-            pass
-    return text

@@ -1,8 +1,11 @@
 """Errors of the co-simulation master; each message names its culprit.
 
 `DescriptionError` is a description file that cannot be read, `WiringError`
-collects every problem found before anything is instantiated, and `FmuFault`
-is an FMI call that returned discard, error or fatal during a run.
+collects every problem found before anything is instantiated, `UsageError` an
+argument that cannot be used (an output folder that cannot be written, a Dask
+scheduler that does not answer), and `FmuFault` is an FMI call that returned
+discard, error or fatal during a run. `Interrupted` is Ctrl-C (or SIGTERM),
+seen at a communication point.
 """
 
 STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
@@ -14,6 +17,14 @@ class MasterError(Exception):
 
 class DescriptionError(MasterError, ValueError):
     """A system description (TOML, SSD or SSP) is malformed; the message names file and field."""
+
+
+class UsageError(MasterError, ValueError):
+    """An argument that cannot be used: the message names it and says why."""
+
+
+class OutputError(UsageError):
+    """An output folder or file that cannot be written (checked before anything runs)."""
 
 
 class WiringError(MasterError, ValueError):
@@ -68,9 +79,14 @@ class FmuFault(MasterError, RuntimeError):
 
 
 class Interrupted(FmuFault):
-    """The run was interrupted (Ctrl-C); handled like a fault: results kept, instances freed."""
+    """The run was stopped by Ctrl-C (SIGINT) or SIGTERM at the communication point `time`.
 
-    def __init__(self, time):
-        MasterError.__init__(self, f"interrupted by the user at t={time:.9g}")
+    Handled like a fault (the rows so far kept, instances terminated and freed), never blamed on an
+    FMU; `signal` is the signal's number, for the exit code 128 + signal.
+    """
+
+    def __init__(self, time, signal=2):
+        text = f"interrupted at t = {time:.9g}" if time is not None else "interrupted before the first step"
+        MasterError.__init__(self, text)
         self.instance, self.call, self.time, self.status = "", "interrupted", time, -1
-        self.log, self.terminated = [], None
+        self.log, self.terminated, self.signal = [], None, signal

@@ -1,10 +1,15 @@
 """One co-simulation run, from a checked description to results, summary and plots.
 
-`run(...)` checks the description (nothing is instantiated if it is wrong),
-instantiates every component once, initializes, steps to the stop time and
-always terminates and frees every instance, also after a fault or Ctrl-C.
-With `out_dir` it writes `results.csv` (streamed), `summary.json` and plots;
+`run(...)` checks everything before anything runs (`checked`: the description,
+its values and times against the FMUs; then the output folder), instantiates
+every component once, initializes, steps to the stop time and always
+terminates and frees every instance, also after a fault or Ctrl-C. With
+`out_dir` it writes `results.csv` (streamed), `summary.json` and plots;
 without it, it touches no file.
+
+Ctrl-C (and SIGTERM) is seen at the next communication point
+(`system.interrupt`): the run stops there with `Interrupted`, every row so far
+kept once, in order, and summary.json's end time equal to the last row's.
 """
 import json
 import math
@@ -12,10 +17,11 @@ import time as clock
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from system import checks, scenarios
+from system import checks, experiment, interrupt, scenarios
 from system.algorithms import ALGORITHMS
 from system.errors import FmuFault, Interrupted
 from system.master import FATAL
+from system.outputs import output_folder
 from system.results import Recorder, ResultWriter, structured
 from system.runtime import default_session
 from system.wiring import Instance, build_wiring
@@ -36,48 +42,56 @@ def prepare(description, stop_time=None, step=None, algorithm=None):
     fields = {}
     if stop_time is not None:
         fields["defaultExperiment"] = type(description.defaultExperiment)(
-            description.defaultExperiment.startTime, float(stop_time))
+            description.defaultExperiment.startTime, stop_time)
     if step is not None:
-        fields["baseStepSize"] = float(step)
+        fields["baseStepSize"] = step
     if algorithm is not None:
         fields["algorithm"] = algorithm
     return description.with_overrides(**fields)
 
 
-def step_count(description):
-    """Number of base steps from start to stop time (the last one may end past the stop time)."""
-    span = description.defaultExperiment.stopTime - description.defaultExperiment.startTime
-    return max(0, math.ceil(span / description.baseStepSize - 1e-9))
+def checked(description, session=None, stop_time=None, step=None, algorithm=None):
+    """(description, models): the overrides applied, missing times taken from the FMUs, everything checked.
+
+    Raises `WiringError` listing every problem (names, wiring, parameter values and their types, times,
+    settings) before anything is instantiated. `description.experimentSource` says what came from the FMUs.
+    """
+    session = session or default_session()
+    description = prepare(description, stop_time, step, algorithm)
+    models, problems = checks.load_models(description, session)
+    description = experiment.resolve(description, models)
+    checks.check(description, models, problems)
+    return description, models
 
 
 def run(description, stop_time=None, step=None, algorithm=None, out_dir=None, session=None, progress=False):
-    """Run `description`; return a `RunResult` or raise `WiringError` / `FmuFault`.
+    """Run `description`; return a `RunResult` or raise `WiringError`, `OutputError`, `FmuFault`, `Interrupted`.
 
     Parameters
     ----------
     description : SystemDescription
     stop_time, step, algorithm : optional overrides of the description's values
     out_dir : path or None
-        Where results.csv, summary.json and plots go; None writes nothing.
+        Where results.csv, summary.json and plots go (created, and checked writable before anything is
+        instantiated); None writes nothing.
     session : runtime.Session or None
         Extraction cache and library pool; the process-wide one by default.
     progress : bool
         Show a tqdm progress bar once the run has lasted a second.
     """
-    description = prepare(description, stop_time, step, algorithm)
     session = session or default_session()
-    models, problems = checks.load_models(description, session)
-    checks.check(description, models, problems)
-    out_dir = Path(out_dir) if out_dir is not None else None
-    if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    instances = _instantiate(description, session)
-    try:
-        result, fault = _simulate(description, models, instances, out_dir, progress)
-    finally:
-        for inst in instances.values():
-            session.release(inst.slave, fatal=inst.status == FATAL)
-    _finish(description, result, out_dir)
+    description, models = checked(description, session, stop_time, step, algorithm)
+    out_dir = output_folder(out_dir) if out_dir is not None else None
+    with interrupt.stop_requests():
+        if interrupt.requested():
+            raise Interrupted(None, interrupt.requested())
+        instances = _instantiate(description, session)
+        try:
+            result, fault = _simulate(description, models, instances, out_dir, progress)
+        finally:
+            for inst in instances.values():
+                session.release(inst.slave, fatal=inst.status == FATAL)
+        _finish(description, result, out_dir)
     if fault is not None:
         fault.result = result
         raise fault
@@ -102,7 +116,7 @@ def _instantiate(description, session):
 def _simulate(description, models, instances, out_dir, progress):
     """Initialize and step; returns (RunResult, fault or None). Always terminates the instances."""
     wiring = build_wiring(description, models, instances)
-    n_steps = step_count(description)
+    n_steps = experiment.step_count(description)
     writer = ResultWriter(out_dir / "results.csv", wiring.columns) if out_dir is not None else None
     bar = _progress_bar(n_steps) if progress else None
     recorder = Recorder(n_steps + 1, len(wiring.columns), writer, bar)
@@ -110,12 +124,11 @@ def _simulate(description, models, instances, out_dir, progress):
     fault, started = None, clock.perf_counter()
     try:
         master.initialize(description.defaultExperiment.stopTime)
-        for _ in range(n_steps):
-            master.step()
-    except FmuFault as err:
-        fault = err
+        _step_until_stop(master, n_steps)
+    except FmuFault as err:   # a fault seen after a stop request is the request's doing (second Ctrl-C)
+        fault = Interrupted(master.time(master.k), interrupt.requested()) if interrupt.requested() else err
     except KeyboardInterrupt:
-        fault = Interrupted(master.time(master.k))
+        fault = Interrupted(master.time(master.k), interrupt.requested() or 2)
     finally:
         master.terminate()
         recorder.flush()
@@ -124,7 +137,15 @@ def _simulate(description, models, instances, out_dir, progress):
                 closing.close()
     wall = clock.perf_counter() - started
     data = structured(recorder.data[:recorder.rows], wiring.columns)
-    return RunResult(data, _summary(description, master, fault, wall, recorder.rows), out_dir, wiring.columns), fault
+    return RunResult(data, _summary(description, master, fault, wall, recorder), out_dir, wiring.columns), fault
+
+
+def _step_until_stop(master, n_steps):
+    """Step to the stop time; a stop request ends the run at the communication point just recorded."""
+    for _ in range(n_steps):
+        if interrupt.requested():
+            raise Interrupted(master.time(master.k), interrupt.requested())
+        master.step()
 
 
 def _progress_bar(n_steps):
@@ -132,15 +153,22 @@ def _progress_bar(n_steps):
     return tqdm(total=n_steps + 1, unit="step", delay=1.0, leave=False)
 
 
-def _summary(description, master, fault, wall, rows):
-    """The run's summary: status, wall time, real-time factor, steps; fault details if any."""
-    simulated = master.time(master.k) - master.t0
+def _summary(description, master, fault, wall, recorder):
+    """The run's summary: status, wall time, real-time factor, steps; fault details if any.
+
+    The end time is the last recorded row's, by construction: what summary.json says is what
+    results.csv holds.
+    """
+    rows = recorder.rows
+    end = float(recorder.data[rows - 1, 0]) if rows else master.t0
     summary = {
         "system": description.name, "status": "ok" if fault is None else fault.status_name,
         "algorithm": description.algorithm, "base_step": description.baseStepSize,
-        "start_time": master.t0, "end_time": master.time(master.k), "steps": master.k, "rows": rows,
-        "instances": len(master.instances), "wall_time": wall,
-        "real_time_factor": simulated / wall if wall > 0 else None}
+        "start_time": master.t0, "end_time": end, "stop_time": description.defaultExperiment.stopTime,
+        "steps": max(rows - 1, 0), "rows": rows, "instances": len(master.instances), "wall_time": wall,
+        "real_time_factor": (end - master.t0) / wall if wall > 0 else None}
+    if description.experimentSource:
+        summary["from_fmus_default_experiment"] = description.experimentSource
     if fault is not None:
         summary["fault"] = {"instance": fault.instance, "call": fault.call, "time": fault.time,
                             "status": fault.status_name, "log": fault.log[-20:]}
@@ -148,12 +176,29 @@ def _summary(description, master, fault, wall, rows):
 
 
 def _finish(description, result, out_dir):
-    """Scenario metrics (merged into the summary), plots and summary.json."""
+    """Scenario metrics (merged into the summary), plots and summary.json (written first, then completed)."""
+    _write_summary(result.summary, out_dir)
     module = scenarios.load(description.scenario)
     if module is not None and len(result.data):
         result.summary["metrics"] = module.summarize(result.data, out_dir)
     elif out_dir is not None and len(result.data):
         from system import plots  # matplotlib only when a plot is wanted: workers import `system` often
         plots.plot_all(result.data, out_dir / "results.png", title=description.name)
+    _write_summary(result.summary, out_dir)
+
+
+def _write_summary(summary, out_dir):
+    """summary.json as strict JSON: a NaN or infinite metric is written as null."""
     if out_dir is not None:
-        (out_dir / "summary.json").write_text(json.dumps(result.summary, indent=2, default=str) + "\n")
+        text = json.dumps(_finite(summary), indent=2, default=str, allow_nan=False)
+        (out_dir / "summary.json").write_text(text + "\n")
+
+
+def _finite(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    return value

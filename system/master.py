@@ -18,6 +18,7 @@ from fmpy.fmi2 import fmi2Terminated
 from system import graph
 from system.errors import FmuFault
 from system.multirate import Schedule
+from system.values import typed_value
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 
@@ -130,10 +131,10 @@ class Master:
         variables = {v.name: v for v in self.models[inst.name].modelVariables}
         for name, value in component.parameterBindings.items():
             v = variables[name]
+            kind = "Integer" if v.type == "Enumeration" else v.type
             setter = {"Real": inst.slave.setReal, "Integer": inst.slave.setInteger,
-                      "Boolean": inst.slave.setBoolean, "String": inst.slave.setString}[v.type]
-            cast = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[v.type]
-            self._call(inst, f"fmi2Set{v.type}", setter, [v.valueReference], [cast(value)])
+                      "Boolean": inst.slave.setBoolean, "String": inst.slave.setString}[kind]
+            self._call(inst, f"fmi2Set{kind}", setter, [v.valueReference], [typed_value(v.type, value)])
 
     def _propagate(self, order):
         """Communication point update (module docstring): feedthrough inputs, then outputs."""

@@ -4,7 +4,12 @@ The CSV has a header `time,<instance>.<variable>,...` and one row per
 communication point, every value printed with 17 significant digits (exact
 round trip of a double), so `fmpy.util.read_csv` reads it back bit for bit.
 Booleans and Integers are written as numbers.
+
+Each block of rows is formatted first and then handed to the file in one
+write, and the recorder counts it as written before writing: a block is never
+written twice, whatever interrupts the writer.
 """
+import io
 import time as clock
 
 import numpy as np
@@ -20,7 +25,9 @@ class ResultWriter:
         self.file.flush()
 
     def write(self, block):
-        np.savetxt(self.file, block, delimiter=",", fmt="%.17g")
+        text = io.StringIO()
+        np.savetxt(text, block, delimiter=",", fmt="%.17g")
+        self.file.write(text.getvalue())
         self.file.flush()
 
     def close(self):
@@ -41,7 +48,8 @@ class Recorder:
     Parameters
     ----------
     n_rows : int
-        Communication points of the run (steps + 1).
+        Communication points of the run (steps + 1); memory grows with the rows actually recorded
+        (a very long run that is interrupted early does not reserve its whole table).
     writer : ResultWriter or None
         Receives blocks of rows every `flush_every` rows and at the end.
     progress : tqdm or None
@@ -50,13 +58,16 @@ class Recorder:
     """
 
     def __init__(self, n_rows, n_columns, writer=None, progress=None, flush_every=256):
-        self.data = np.full((n_rows, n_columns), np.nan)
+        self.n_rows = n_rows
+        self.data = np.full((min(n_rows, 4096), n_columns), np.nan)
         self.rows, self.written = 0, 0
         self.writer, self.progress, self.flush_every = writer, progress, flush_every
         self._last = clock.monotonic()
 
     def record(self, j, t, wiring):
         """Copy the recorded slots of communication point j into row j."""
+        if j >= len(self.data):
+            self._grow()
         row = self.data[j]
         row[0] = t
         for store, columns, slots in wiring.record_slots:
@@ -66,11 +77,16 @@ class Recorder:
         if pending >= self.flush_every or (pending % 16 == 0 and clock.monotonic() - self._last > 1.0):
             self.flush()  # by rows for fast runs, at least every second for slow ones
 
+    def _grow(self):
+        """Double the table (at most to the run's size): amortized O(1) per row."""
+        more = np.full((min(len(self.data), self.n_rows - len(self.data)) or 1, self.data.shape[1]), np.nan)
+        self.data = np.concatenate([self.data, more])
+
     def flush(self):
         """Write the rows not yet on disk and advance the progress bar."""
-        if self.writer is not None and self.rows > self.written:
-            self.writer.write(self.data[self.written:self.rows])
+        start, self.written = self.written, self.rows   # counted first: a block is never written twice
+        if self.writer is not None and self.rows > start:
+            self.writer.write(self.data[start:self.rows])
         if self.progress is not None:
-            self.progress.update(self.rows - self.written)
-        self.written = self.rows
+            self.progress.update(self.rows - start)
         self._last = clock.monotonic()

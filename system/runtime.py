@@ -22,6 +22,8 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
 from fmpy import calloc, free
 from fmpy.logging import addLoggerProxy
 
+from system.archives import check_archive
+
 LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 LEVELS = (logging.INFO, logging.WARNING, logging.WARNING, logging.ERROR, logging.CRITICAL, logging.INFO)
 LOG_KEEP = 200  # log lines kept per instance for a fault message
@@ -84,6 +86,7 @@ class Session:
         stat = path.stat()
         key = (str(path), stat.st_mtime_ns, stat.st_size)
         if key not in self._unpacked:
+            check_archive(path)   # an entry leaving the folder is refused by name (zipfile would rename it)
             directory = extract(str(path), unzipdir=str(self._root / f"{len(self._unpacked)}_{path.stem}"))
             self._unpacked[key] = Unpacked(path, directory, read_model_description(directory))
         return self._unpacked[key]

@@ -6,16 +6,24 @@ loads unchanged: `SystemStructure.ssd` at the archive root, the FMUs under
 values as an inline `ssd:ParameterBinding` / `ssv:ParameterSet`, the base step
 as `osp:FixedStepAlgorithm baseStepSize` and a step multiple as
 `osp:StepSizeHint`. What only our master uses (algorithm, Gauss-Seidel order,
-loop breaks, recorded variables) sits in a `ssd:Annotation` of type
+loop breaks, recorded variables, scenario) sits in a `ssd:Annotation` of type
 `org.dualarm.system` on the system, which other tools ignore.
+
+Reading checks what it reads, naming file and element: numbers that are not
+numbers, parameter values that are not of their `ssv:` type, a step size hint
+that is not a multiple of the base step, missing attributes, nested systems
+(not supported). What is left out (no DefaultExperiment, no base step) is
+taken from the FMUs (`system.experiment`). An archive is extracted, after its
+entries are checked (`system.archives`), into a folder removed at exit.
 """
-import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
+from system import archives
 from system.description import Component, Connection, DefaultExperiment, SystemDescription
 from system.errors import DescriptionError
+from system.values import CommandLineText, finite_number, read_literal
 
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
       "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -35,17 +43,21 @@ def q(tag):
     return f"{{{NS[prefix]}}}{name}"
 
 
+_EXTRACTED = []   # the process's extraction folder for .ssp archives, made on first use
+
+
 def read_ssp(path):
-    """Extract an .ssp archive (once per file version) and read its SystemStructure.ssd."""
+    """Extract an .ssp archive into a temporary folder (removed at exit) and read its SystemStructure.ssd."""
     path = Path(path).resolve()
-    stat = path.stat()
-    target = Path(tempfile.gettempdir()) / f"system-ssp-{path.stem}-{stat.st_mtime_ns}-{stat.st_size}"
-    if not (target / "SystemStructure.ssd").is_file():
-        try:
-            with zipfile.ZipFile(path) as archive:
-                archive.extractall(target)
-        except zipfile.BadZipFile as err:
-            raise DescriptionError(f"{path}: not an SSP archive ({err})") from None
+    if not _EXTRACTED:
+        _EXTRACTED.append(archives.temporary_folder("system-ssp-"))
+    target = _EXTRACTED[0] / f"{len(list(_EXTRACTED[0].iterdir()))}_{path.stem}"
+    try:
+        archives.extract(path, target)
+    except zipfile.BadZipFile as err:
+        raise DescriptionError(f"{path}: not an SSP archive ({err})") from None
+    except (archives.UnsafeArchive, OSError) as err:
+        raise DescriptionError(f"{path}: {err}") from None
     if not (target / "SystemStructure.ssd").is_file():
         raise DescriptionError(f"{path}: no SystemStructure.ssd at the archive root")
     return read_ssd(target / "SystemStructure.ssd", name=path.stem)
@@ -62,62 +74,119 @@ def read_ssd(path, name=None):
     if root.tag != q("ssd:SystemStructureDescription") or system is None:
         raise DescriptionError(f"{path}: not an SSP 1.0 SystemStructureDescription")
     description = SystemDescription(name=name or root.get("name", path.stem), baseDirectory=path.resolve().parent)
-    description.scenario = description.name
     experiment = root.find(q("ssd:DefaultExperiment"))
-    base = _base_step(experiment)
-    if base is not None:
-        description.baseStepSize = base
+    description.baseStepSize = _base_step(path, experiment)
     if experiment is not None:
-        description.defaultExperiment = DefaultExperiment(float(experiment.get("startTime", 0.0)),
-                                                          float(experiment.get("stopTime", 1.0)))
-    for element in system.iterfind("ssd:Elements/ssd:Component", NS):
+        description.defaultExperiment = DefaultExperiment(_seconds(path, experiment, "startTime"),
+                                                          _seconds(path, experiment, "stopTime"))
+    for element in system.iterfind("ssd:Elements/*", NS):
         description.elements.append(_read_component(path, element, description.baseStepSize))
-    for c in system.iterfind("ssd:Connections/ssd:Connection", NS):
-        description.connections.append(Connection(c.get("startElement"), c.get("startConnector"),
-                                                  c.get("endElement"), c.get("endConnector")))
-    _read_our_annotation(system, description)
+    for index, c in enumerate(system.iterfind("ssd:Connections/ssd:Connection", NS)):
+        description.connections.append(_read_connection(path, index, c))
+    _read_our_annotation(path, system, description)
     return description
 
 
-def _base_step(experiment):
-    if experiment is None:
+def _seconds(path, element, attribute, tag="ssd:DefaultExperiment"):
+    """The finite number of seconds in `attribute` of `element`, or None when it is absent."""
+    text = element.get(attribute)
+    if text is None:
         return None
-    algorithm = experiment.find(".//osp:FixedStepAlgorithm", NS)
-    return float(algorithm.get("baseStepSize")) if algorithm is not None else None
+    try:
+        return finite_number(CommandLineText(text.strip()), f"{tag} {attribute}")
+    except ValueError as err:
+        raise DescriptionError(f"{path}: {err}") from None
+
+
+def _base_step(path, experiment):
+    algorithm = experiment.find(".//osp:FixedStepAlgorithm", NS) if experiment is not None else None
+    if algorithm is None:
+        return None
+    return _seconds(path, algorithm, "baseStepSize", "osp:FixedStepAlgorithm")
+
+
+def _read_connection(path, index, c):
+    ends = [c.get(a) for a in ("startElement", "startConnector", "endElement", "endConnector")]
+    if not all(ends):
+        missing = [a for a, v in zip(("startElement", "startConnector", "endElement", "endConnector"), ends)
+                   if not v]
+        raise DescriptionError(f"{path}: connection {index + 1} has no {', '.join(missing)} (connections to "
+                               "the system's own connectors are not supported)")
+    return Connection(*ends)
 
 
 def _read_component(path, element, base_step):
     """An `ssd:Component` with its parameter bindings (inline or from an .ssv file)."""
-    component = Component(element.get("name"), element.get("source"))
+    tag, name = element.tag.rpartition("}")[2], element.get("name")
+    if element.tag != q("ssd:Component"):
+        raise DescriptionError(f"{path}: element ssd:{tag} {name!r} is not supported (only ssd:Component: "
+                               "no nested systems)")
+    kind = element.get("type", "application/x-fmu-sharedlibrary")
+    if not name or not element.get("source") or kind != "application/x-fmu-sharedlibrary":
+        raise DescriptionError(f"{path}: component {name!r} needs a name and a source FMU "
+                               f"(type application/x-fmu-sharedlibrary), got source {element.get('source')!r}, "
+                               f"type {kind!r}")
+    component = Component(name, element.get("source"))
     for binding in element.iterfind("ssd:ParameterBindings/ssd:ParameterBinding", NS):
-        if binding.get("source"):
-            parameter_set = ET.parse(path.parent / binding.get("source")).getroot()
-        else:
-            parameter_set = binding.find("ssd:ParameterValues/ssv:ParameterSet", NS)
         prefix = binding.get("prefix", "")
-        for parameter in parameter_set.iterfind("ssv:Parameters/ssv:Parameter", NS):
-            name = parameter.get("name")
-            name = name[len(prefix):] if prefix and name.startswith(prefix) else name
-            component.parameterBindings[name] = _parameter_value(path, component.name, parameter)
+        for parameter in _parameter_set(path, name, binding).iterfind("ssv:Parameters/ssv:Parameter", NS):
+            variable = parameter.get("name") or ""
+            variable = variable[len(prefix):] if prefix and variable.startswith(prefix) else variable
+            if not variable:
+                raise DescriptionError(f"{path}: a parameter of component {name!r} has no name")
+            component.parameterBindings[variable] = _parameter_value(path, name, variable, parameter)
     hint = element.find(".//osp:StepSizeHint", NS)
     if hint is not None:
-        component.stepMultiple = max(1, round(float(hint.get("value")) / base_step))
+        component.stepMultiple = _step_multiple(path, name, _seconds(path, hint, "value", "osp:StepSizeHint"),
+                                                base_step)
     return component
 
 
-def _parameter_value(path, instance, parameter):
-    for typ, cast in (("Real", float), ("Integer", int), ("String", str)):
+def _parameter_set(path, instance, binding):
+    """The `ssv:ParameterSet` of a binding: inline, or read from its `source` file."""
+    if not binding.get("source"):
+        parameter_set = binding.find("ssd:ParameterValues/ssv:ParameterSet", NS)
+        if parameter_set is None:
+            raise DescriptionError(f"{path}: a parameter binding of component {instance!r} has neither a "
+                                   "source nor an inline ssv:ParameterSet")
+        return parameter_set
+    source = path.parent / binding.get("source")
+    try:
+        return ET.parse(source).getroot()
+    except (OSError, ET.ParseError) as err:
+        raise DescriptionError(f"{path}: parameter set {binding.get('source')!r} of component {instance!r}: "
+                               f"{err}") from None
+
+
+def _step_multiple(path, instance, hint, base_step):
+    """The integer step multiple of a step size hint, refused unless it is one (to 1e-9)."""
+    if hint is None or base_step is None:
+        raise DescriptionError(f"{path}: osp:StepSizeHint of component {instance!r} needs a value and the "
+                               "system's osp:FixedStepAlgorithm baseStepSize")
+    multiple = hint / base_step
+    if round(multiple) < 1 or abs(multiple - round(multiple)) > 1e-9 * multiple:
+        raise DescriptionError(f"{path}: osp:StepSizeHint {hint!r} of component {instance!r} is not a whole "
+                               f"multiple of the base step {base_step!r}")
+    return int(round(multiple))
+
+
+def _parameter_value(path, instance, name, parameter):
+    """The typed value of an `ssv:Parameter`, read by the type of its element."""
+    for typ in TYPES:
         node = parameter.find(f"ssv:{typ}", NS)
         if node is not None:
-            return cast(node.get("value"))
-    node = parameter.find("ssv:Boolean", NS)
-    if node is not None:
-        return node.get("value").strip().lower() in ("true", "1")
-    raise DescriptionError(f"{path}: parameter {instance}.{parameter.get('name')} has no supported type")
+            try:
+                return read_literal(typ, node.get("value"))
+            except ValueError as err:
+                raise DescriptionError(f"{path}: parameter {instance}.{name}: ssv:{typ} value "
+                                       f"{node.get('value')!r}: {err}") from None
+    kinds = [child.tag.rpartition("}")[2] for child in parameter]
+    raise DescriptionError(f"{path}: parameter {instance}.{name} has no supported value "
+                           f"(ssv:Real, Integer, Boolean or String), got {kinds or 'none'}")
 
 
-def _read_our_annotation(system, description):
-    """Algorithm, order, loop breaks and record patterns, if this file was written by us."""
+def _read_our_annotation(path, system, description):
+    """Algorithm, order, loop breaks, record patterns and scenario, if this file was written by us."""
     for annotation in system.iterfind("ssd:Annotations/ssc:Annotation", NS):
         if annotation.get("type") != OUR_ANNOTATION:
             continue
@@ -125,8 +194,11 @@ def _read_our_annotation(system, description):
         if master is not None:
             description.algorithm = master.get("algorithm", description.algorithm)
             description.feedthrough = master.get("feedthrough", description.feedthrough)
+            description.scenario = master.get("scenario", description.scenario)
             if master.get("order"):
                 description.executionOrder = master.get("order").split()
-        description.loopBreaks = [Connection.parse(e.get("connection"))
+        description.loopBreaks = [Connection.parse(e.get("connection") or "")
                                   for e in annotation.iterfind("dasys:BreakLoop", NS)]
         description.recorded = [e.get("pattern") for e in annotation.iterfind("dasys:Record", NS)]
+        if None in description.recorded:
+            raise DescriptionError(f"{path}: a dasys:Record of the {OUR_ANNOTATION} annotation has no pattern")

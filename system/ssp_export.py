@@ -1,20 +1,30 @@
-"""Write a system as an SSP 1.0 archive that libcosim runs unchanged (format: see `system.ssp`)."""
+"""Write a system as an SSP 1.0 archive that libcosim runs unchanged (format: see `system.ssp`).
+
+The target is checked before anything is read (a folder that exists and takes
+files, a name ending in .ssp), the system is checked as for a run (times taken
+from the FMUs where the description has none), and the archive is written to a
+temporary file beside the target, then renamed: a failed export leaves no half
+archive, and an existing archive is replaced only by a complete one.
+"""
+import os
+import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
-from system import checks
+from system.outputs import output_file
 from system.runtime import default_session
 from system.ssp import OSP_ANNOTATION, OUR_ANNOTATION, q
+from system.values import typed_value
 
 CONNECTOR_KINDS = ("input", "output", "parameter", "calculatedParameter")
 
 
 def export_ssp(description, path, session=None):
     """Check `description`, then write it with its FMUs to the .ssp archive `path`; returns the path."""
-    session = session or default_session()
-    models, problems = checks.load_models(description, session)
-    checks.check(description, models, problems)
+    from system.execution import checked
+    path = output_file(path, suffix=".ssp", what="SSP archive")
+    description, models = checked(description, session or default_session())
     sources = _resource_names(description)
     root = ET.Element(q("ssd:SystemStructureDescription"), {"name": description.name, "version": "1.0"})
     system = ET.SubElement(root, q("ssd:System"), {"name": description.name})
@@ -30,13 +40,19 @@ def export_ssp(description, path, session=None):
     _write_our_annotation(system, description)
     _write_experiment(root, description)
     ET.indent(root)
-    path = Path(path)
-    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as archive:
-        archive.writestr("SystemStructure.ssd", b'<?xml version="1.0" encoding="UTF-8"?>\n'
-                         + ET.tostring(root, encoding="utf-8"))
-        for fmu, name in {description.fmu_path(c): sources[c.name] for c in description.elements}.items():
-            archive.write(fmu, name)
-    return path
+    handle, partial = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
+    try:
+        with os.fdopen(handle, "wb") as stream, zipfile.ZipFile(stream, "w", zipfile.ZIP_DEFLATED) as archive:
+            archive.writestr("SystemStructure.ssd", b'<?xml version="1.0" encoding="UTF-8"?>\n'
+                             + ET.tostring(root, encoding="utf-8"))
+            for fmu, name in {description.fmu_path(c): sources[c.name] for c in description.elements}.items():
+                archive.write(fmu, name)
+        os.chmod(partial, 0o644)   # mkstemp makes it private; an archive is for sharing
+        os.replace(partial, path)
+    finally:
+        if os.path.exists(partial):
+            os.unlink(partial)
+    return Path(path)
 
 
 def _resource_names(description):
@@ -71,21 +87,19 @@ def _write_component(elements, component, md, source, base_step):
         parameters = ET.SubElement(parameter_set, q("ssv:Parameters"))
         for name, value in component.parameterBindings.items():
             parameter = ET.SubElement(parameters, q("ssv:Parameter"), {"name": name})
-            ET.SubElement(parameter, q(f"ssv:{types[name]}"), {"value": _literal(types[name], value)})
+            kind = "Integer" if types[name] == "Enumeration" else types[name]
+            ET.SubElement(parameter, q(f"ssv:{kind}"), {"value": _literal(kind, value)})
     if component.stepMultiple != 1:
         annotation = _annotation(element, OSP_ANNOTATION)
         ET.SubElement(annotation, q("osp:StepSizeHint"), {"value": repr(component.stepMultiple * base_step)})
 
 
 def _literal(typ, value):
-    """An XML literal that reads back as the same value (repr of a float is exact)."""
-    if typ == "Real":
-        return repr(float(value))
-    if typ == "Integer":
-        return str(int(value))
+    """An XML literal that reads back as the same (checked) value; repr of a float is exact."""
+    value = typed_value(typ, value)
     if typ == "Boolean":
         return "true" if value else "false"
-    return str(value)
+    return repr(value) if typ == "Real" else str(value)
 
 
 def _annotation(parent, kind):
@@ -96,6 +110,8 @@ def _annotation(parent, kind):
 def _write_our_annotation(system, description):
     annotation = _annotation(system, OUR_ANNOTATION)
     master = {"algorithm": description.algorithm, "feedthrough": description.feedthrough}
+    if description.scenario:
+        master["scenario"] = description.scenario
     if description.executionOrder:
         master["order"] = " ".join(description.executionOrder)
     ET.SubElement(annotation, q("dasys:Master"), master)

@@ -20,8 +20,15 @@ Format (top-level keys must come before the first table, as TOML requires)::
     step_multiple = 1                  # communicates every step_multiple * step
     parameters = { x0 = 1.0 }
 
-`scenario = "NAME"` selects `system/scenarios/NAME.py` (default: the file name).
+`scenario = "NAME"` selects `system/scenarios/NAME.py` (metrics, figures, `--case`
+variants); without it a run writes generic plots. A missing `[experiment]` table,
+or a missing key in it, is taken from the FMUs' DefaultExperiment
+(`system.experiment`). Parameter names hold dots; a dotted TOML key written
+without quotes (`base.mass = 100.0`, a nested table for TOML) means the same as
+`"base.mass" = 100.0`. Values are checked against each variable's type before
+anything runs (`system.values`).
 """
+import math
 from pathlib import Path
 
 try:
@@ -43,39 +50,94 @@ def read_toml(path):
     path = Path(path)
     try:
         data = tomllib.loads(path.read_text())
-    except (OSError, tomllib.TOMLDecodeError) as err:
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
         raise DescriptionError(f"{path}: {err}") from None
     _reject_unknown(path, "top level", data, TOP_KEYS)
-    experiment = data.get("experiment", {})
+    experiment = _table(path, data, "experiment", "[experiment]")
     _reject_unknown(path, "[experiment]", experiment, EXPERIMENT_KEYS)
+    instances = _table(path, data, "instances", "[instances]")
     description = SystemDescription(
-        name=data.get("name", path.stem),
-        elements=[_component(path, name, table) for name, table in data.get("instances", {}).items()],
-        connections=[Connection.parse(text) for text in data.get("connections", [])],
-        defaultExperiment=DefaultExperiment(float(experiment.get("start_time", 0.0)),
-                                            float(experiment.get("stop_time", 1.0))),
-        baseStepSize=float(experiment.get("step", 1e-2)),
-        algorithm=experiment.get("algorithm", "jacobi"),
-        executionOrder=experiment.get("order"),
-        loopBreaks=[Connection.parse(text) for text in data.get("break_loops", [])],
-        feedthrough=experiment.get("feedthrough", "propagated"),
-        recorded=list(data.get("record", [])),
+        name=_text(path, data, "name", path.stem),
+        elements=[_component(path, name, table) for name, table in instances.items()],
+        connections=_connections(path, data, "connections"),
+        defaultExperiment=DefaultExperiment(_time(path, experiment, "start_time"),
+                                            _time(path, experiment, "stop_time")),
+        baseStepSize=_time(path, experiment, "step"),
+        algorithm=_text(path, experiment, "algorithm", "jacobi", "[experiment] "),
+        executionOrder=_texts(path, experiment, "order", None, "[experiment] "),
+        loopBreaks=_connections(path, data, "break_loops"),
+        feedthrough=_text(path, experiment, "feedthrough", "propagated", "[experiment] "),
+        recorded=_texts(path, data, "record", []),
         baseDirectory=path.resolve().parent,
-        scenario=data.get("scenario", path.stem))
+        scenario=_text(path, data, "scenario", None))
     if not description.elements:
         raise DescriptionError(f"{path}: no [instances.NAME] table")
     return description
 
 
+def _table(path, data, key, where):
+    value = data.get(key, {})
+    if not isinstance(value, dict):
+        raise DescriptionError(f"{path}: {where} must be a table, got {value!r}")
+    return value
+
+
+def _text(path, table, key, default, where=""):
+    value = table.get(key, default)
+    if value is not default and not isinstance(value, str):
+        raise DescriptionError(f"{path}: {where}{key} must be a string, got {value!r}")
+    return value
+
+
+def _texts(path, table, key, default, where=""):
+    value = table.get(key, default)
+    if value is default:
+        return default
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise DescriptionError(f"{path}: {where}{key} must be a list of strings, got {value!r}")
+    return list(value)
+
+
+def _connections(path, data, key):
+    return [Connection.parse(text) for text in _texts(path, data, key, [])]
+
+
+def _time(path, experiment, key):
+    """A finite number of seconds, or None when the key is absent (then the FMUs' DefaultExperiment)."""
+    if key not in experiment:
+        return None
+    value = experiment[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise DescriptionError(f"{path}: [experiment] {key} must be a number of seconds, got {value!r}")
+    if not math.isfinite(value):
+        raise DescriptionError(f"{path}: [experiment] {key} must be a finite number, got {value!r}")
+    return float(value)
+
+
 def _component(path, name, table):
     """One `[instances.NAME]` table as a `Component`."""
+    if not isinstance(table, dict):
+        raise DescriptionError(f"{path}: instances.{name} must be a table ([instances.{name}]), got {table!r}")
     _reject_unknown(path, f"[instances.{name}]", table, INSTANCE_KEYS)
     if "fmu" not in table:
         raise DescriptionError(f"{path}: [instances.{name}] has no 'fmu' key")
+    fmu = _text(path, table, "fmu", None, f"instances.{name}.")
     multiple = table.get("step_multiple", 1)
-    if not isinstance(multiple, int) or multiple < 1:
+    if isinstance(multiple, bool) or not isinstance(multiple, int) or multiple < 1:
         raise DescriptionError(f"{path}: instances.{name}.step_multiple must be an integer >= 1, got {multiple!r}")
-    return Component(name, table["fmu"], dict(table.get("parameters", {})), multiple)
+    parameters = _table(path, table, "parameters", f"instances.{name}.parameters")
+    return Component(name, fmu, _flatten(parameters), multiple)
+
+
+def _flatten(table, prefix=""):
+    """{"base": {"mass": 1.0}} (TOML's reading of an unquoted `base.mass = 1.0`) -> {"base.mass": 1.0}."""
+    flat = {}
+    for key, value in table.items():
+        if isinstance(value, dict):
+            flat.update(_flatten(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
 
 
 def _reject_unknown(path, where, table, allowed):

@@ -1,8 +1,9 @@
 """Scenario hooks: per-system metrics and plots, looked up by system name.
 
-A system NAME may have a module `system/scenarios/NAME.py` (NAME is the
-description's `scenario`, by default the description file's name). The
-module defines
+A system names its scenario in its description (`scenario = "tracking"` in
+TOML, the `scenario` attribute of our SSP annotation): the module
+`system/scenarios/NAME.py`. A copied or renamed description keeps it; a
+system without one gets generic plots. The module defines
 
 ``summarize(results, out_dir) -> dict``
     `results` is the run's numpy structured array (field `time`, then one
@@ -21,11 +22,17 @@ Without a scenario module the run writes one generic plot (`results.png`).
 The scenario must not import `components`: it sees only recorded data.
 """
 import importlib
+import pkgutil
 import re
 
 from system.errors import DescriptionError
 
 VARIANT_KEYS = {"parameters", "stop_time", "step", "algorithm"}
+
+
+def known():
+    """Names of the scenario modules in this package, sorted."""
+    return sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_"))
 
 
 def load(name):
@@ -42,6 +49,8 @@ def load(name):
 
 def variant(name, case):
     """The overrides of case `case` of scenario `name` (the keys are compared as text)."""
+    if name is None:
+        raise DescriptionError(f"--case {case}: the system names no scenario, so it has no cases")
     module = load(name)
     cases = getattr(module, "variants", None) or {}
     for key, value in cases.items():

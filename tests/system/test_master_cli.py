@@ -59,10 +59,14 @@ def test_scenario_hook_metrics_and_variants(gain_loop, write_system, tmp_path, m
     module.summarize = summarize
     module.variants = {1: {"parameters": {"gain.k": 0.0}, "stop_time": 0.2}}
     monkeypatch.setattr(scenarios, "load", lambda name: module if name == "hooked" else None)
+    monkeypatch.setattr(scenarios, "known", lambda: ["hooked"])
     out = tmp_path / "out"
-    assert cli.main(["run", str(write_system(gain_loop(), name="hooked")), "--case", "1", "--out", str(out)]) == 0
+    text = 'scenario = "hooked"\n' + gain_loop()     # bound by the description, whatever the file is called
+    assert cli.main(["run", str(write_system(text, name="a_renamed_copy")), "--case", "1", "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["metrics"] == {"final_x": 1.0} and summary["steps"] == 2
     assert seen["out_dir"] == out and seen["columns"][0] == "time"
-    assert cli.main(["run", str(write_system(gain_loop(), name="hooked")), "--case", "9"]) == 2
+    assert cli.main(["run", str(write_system(text, name="a_renamed_copy")), "--case", "9"]) == 2
     assert "no case '9'" in capsys.readouterr().err
+    assert cli.main(["run", str(write_system(gain_loop(), name="hooked")), "--case", "1"]) == 2   # no scenario named
+    assert "names no scenario" in capsys.readouterr().err

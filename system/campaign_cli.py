@@ -1,0 +1,51 @@
+"""`python -m system campaign ...`: the command line of `system.campaign` (see `system.cli` for the rest)."""
+import sys
+from pathlib import Path
+
+import system
+from system import interrupt
+
+
+def add_campaign_parser(commands):
+    """The `campaign` subcommand and its options."""
+    from system.cli import add_experiment_options, integer_at_least
+    campaign = commands.add_parser("campaign", help="many runs with perturbed parameters, on Dask")
+    campaign.add_argument("name", help="system name or .toml/.ssd/.ssp path")
+    campaign.add_argument("--runs", type=integer_at_least(1), required=True)
+    campaign.add_argument("--seed", type=integer_at_least(0), default=0)
+    campaign.add_argument("--vary", action="append", default=[], metavar="INST.PARAM=DIST",
+                          help="e.g. plant.base.mass=normal(100,5), controller.*.mass=scale(uniform(0.9,1.1))")
+    campaign.add_argument("--set", action="append", default=[], metavar="INST.VAR=VALUE",
+                          help="bind a parameter in every run")
+    where = campaign.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
+    where.add_argument("--workers", type=integer_at_least(1), help="worker processes of the local cluster (2)")
+    where.add_argument("--serial", action="store_true", help="run in this process, without Dask")
+    campaign.add_argument("--out", type=Path, help="output folder (default: out/NAME-campaign)")
+    add_experiment_options(campaign)
+    return campaign
+
+
+def cmd_campaign(args):
+    import logging
+    from system.campaign import campaign
+    from system.cli import experiment_overrides, parse_assignments
+    if not args.verbose:   # the Dask client logs every connection at INFO (set when distributed is imported)
+        import distributed  # noqa: F401
+        logging.getLogger("distributed").setLevel(logging.WARNING)
+    description = system.load_system(args.name)
+    for name, value in parse_assignments(args.set).items():
+        description.set_parameter(name, value)
+    out = args.out or Path("out") / f"{description.name}-campaign"
+    with interrupt.stop_requests():
+        table = campaign(description, args.runs, args.vary, seed=args.seed, client=args.scheduler,
+                         workers=args.workers or 2, serial=args.serial, out_dir=out, progress=True,
+                         **experiment_overrides(args))
+        stopped = interrupt.requested()
+    failed = sum(row["status"] != "ok" for row in table.rows)
+    state = "interrupted: " if table.interrupted else ""
+    print(f"{description.name} campaign: {state}{len(table.rows)} of {args.runs} runs done, {failed} failed; "
+          f"table and plots in {out}")
+    if stopped and not table.interrupted:
+        print("interrupted after the last run: the table is complete", file=sys.stderr)
+    return 128 + (stopped or 2) if table.interrupted or stopped else 0

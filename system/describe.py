@@ -1,0 +1,115 @@
+"""`python -m system describe NAME|PATH|FMU [PATTERN]`: what a user needs to write --set and --vary.
+
+For every instance of a system (or for one .fmu file): its FMU, then every
+parameter with type, variability, unit, default (the FMU's start value),
+declared range, the value the description binds and the description text;
+every input with what feeds it; every output with where it goes. PATTERN
+(shell wildcards) keeps the variables whose `instance.variable` matches it,
+or a whole instance when it is an instance's name.
+"""
+import fnmatch
+from pathlib import Path
+
+import system
+from system import checks
+from system.errors import DescriptionError
+from system.runtime import default_session
+
+SECTIONS = (("parameters", ("parameter",)), ("inputs", ("input",)), ("outputs", ("output",)))
+
+
+def describe(target, pattern=None, session=None):
+    """The description of `target` (system name, .toml/.ssd/.ssp/.fmu path) as text lines."""
+    session = session or default_session()
+    if Path(target).suffix.lower() == ".fmu":
+        path = Path(target)
+        if not path.is_file():
+            raise DescriptionError(f"{path}: no such FMU")
+        try:
+            models = {path.stem: session.model_description(path)}
+        except Exception as err:  # fmpy raises bare Exceptions for unreadable FMUs
+            raise DescriptionError(f"{path}: cannot read it as an FMU: {err}") from None
+        return _instances(models, {path.stem: str(path)}, None, pattern)
+    description = system.load_system(target)
+    models, problems = checks.load_models(description, session)
+    lines = [_system_header(description)]
+    sources = {c.name: str(description.fmu_path(c)) for c in description.elements}
+    lines += _instances(models, sources, description, pattern)
+    lines += [f"problem: {p}" for p in problems]
+    return lines
+
+
+def _system_header(description):
+    e = description.defaultExperiment
+    times = ", ".join(f"{label} {value:g} s" for label, value in
+                      (("start", e.startTime), ("stop", e.stopTime), ("step", description.baseStepSize))
+                      if value is not None)
+    return (f"system {description.name}: {len(description.elements)} instances, {len(description.connections)} "
+            f"connections, {description.algorithm}, {times or 'times from the FMUs'}, "
+            f"scenario {description.scenario or '(none)'}")
+
+
+def _instances(models, sources, description, pattern):
+    lines = []
+    for name, md in models.items():
+        wanted = None if pattern in (None, name) else pattern
+        rows = {section: [_row(v, name, description) for v in md.modelVariables
+                          if v.causality in kinds and (wanted is None or fnmatch.fnmatchcase(f"{name}.{v.name}", wanted))]
+                for section, kinds in SECTIONS}
+        if wanted is not None and not any(rows.values()):
+            continue
+        lines += ["", _instance_header(name, md, sources[name])]
+        for section, _ in SECTIONS:
+            if rows[section]:
+                lines.append(f"  {section} ({len(rows[section])}):")
+                lines += _table(rows[section])
+    if pattern is not None and len(lines) == 0:
+        lines.append(f"no instance or variable matches {pattern!r}")
+    return lines
+
+
+def _instance_header(name, md, source):
+    experiment = md.defaultExperiment
+    default = ""
+    if experiment is not None and (experiment.stopTime or experiment.stepSize):
+        default = f"; DefaultExperiment stop {experiment.stopTime} s, step {experiment.stepSize} s"
+    kind = "co-simulation" if md.coSimulation is not None else "model exchange only"
+    text = f"{name}: {Path(source).name} (FMI {md.fmiVersion} {kind}{default})"
+    return text + (f"\n  {md.description}" if md.description else "")
+
+
+def _row(variable, instance, description):
+    """NAME, TYPE, VARIABILITY, UNIT, DEFAULT, RANGE, VALUE/CONNECTION, DESCRIPTION of one variable."""
+    unit = checks.unit_of(variable) or ""
+    low, high = getattr(variable, "min", None), getattr(variable, "max", None)
+    bounds = f"[{low if low is not None else ''}, {high if high is not None else ''}]" if low or high else ""
+    return [variable.name, variable.type, variable.variability, unit,
+            "" if variable.start is None else str(variable.start), bounds,
+            _binding(variable, instance, description), variable.description or ""]
+
+
+def _binding(variable, instance, description):
+    """The bound value (`= 2`), the feeding connection (`<- a.y`) or the fed inputs (`-> b.u, c.u`)."""
+    if description is None:
+        return ""
+    if variable.causality == "parameter":
+        component = description.component(instance)
+        bound = component.parameterBindings.get(variable.name) if component is not None else None
+        return "" if bound is None else f"= {bound!r}"
+    if variable.causality == "input":
+        feeders = [f"{c.startElement}.{c.startConnector}" for c in description.connections
+                   if (c.endElement, c.endConnector) == (instance, variable.name)]
+        return f"<- {', '.join(feeders)}" if feeders else ""
+    fed = [f"{c.endElement}.{c.endConnector}" for c in description.connections
+           if (c.startElement, c.startConnector) == (instance, variable.name)]
+    return f"-> {', '.join(fed)}" if fed else ""
+
+
+HEADER = ["name", "type", "variability", "unit", "default", "range", "bound/connected", "description"]
+
+
+def _table(rows):
+    """Rows as aligned columns under a header; empty columns left out."""
+    keep = [i for i in range(len(HEADER)) if any(row[i] for row in rows)]
+    widths = {i: max(len(HEADER[i]), *(len(row[i]) for row in rows)) for i in keep}
+    return ["    " + "  ".join(cells[i].ljust(widths[i]) for i in keep).rstrip() for cells in [HEADER, *rows]]
