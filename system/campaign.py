@@ -127,8 +127,8 @@ def plan(description, varies, runs, seed, models=None):
             try:
                 values[qualified] = typed_value(types[qualified], values[qualified])
             except ValueError as err:
-                raise vary_module.VaryError(f"--vary {vary.text!r}: {qualified} is a {types[qualified]} and run {i} "
-                                            f"draws {values[qualified]!r}: {err}") from None
+                raise vary_module.VaryError(f"--vary {vary.text!r}: {qualified} is of type {types[qualified]} and "
+                                            f"run {i} draws {values[qualified]!r}: {err}") from None
     return [f"{instance}.{name}" for _, instance, name, _ in targets], draws
 
 
@@ -254,7 +254,10 @@ def _connect(client, workers):
     if isinstance(client, str):
         try:
             return Client(client, timeout=SCHEDULER_TIMEOUT), None
-        except (OSError, TimeoutError, ValueError, TypeError) as err:
+        except (ValueError, TypeError) as err:
+            raise UsageError(f"--scheduler {client!r} is not a Dask scheduler address such as tcp://HOST:8786 "
+                             f"({err})") from None
+        except (OSError, TimeoutError) as err:
             raise UsageError(f"--scheduler {client!r}: no Dask scheduler answered within {SCHEDULER_TIMEOUT:g} s "
                              f"({type(err).__name__}: {err})") from None
     return client, None

@@ -68,7 +68,7 @@ def suggest(name, names):
     """ " (did you mean 'gain.kp'?)" for a misspelt or case-changed name, "" when nothing is close."""
     lowered = name.lower()
     close = [n for n in names if n.lower() == lowered or n.lower().rpartition(".")[2] == lowered]
-    close += [n for n in difflib.get_close_matches(name, list(names), n=3, cutoff=0.75) if n not in close]
+    close += [n for n in difflib.get_close_matches(name, list(names), n=3, cutoff=0.6) if n not in close]
     return f" (did you mean {' or '.join(repr(n) for n in close[:3])}?)" if close else ""
 
 

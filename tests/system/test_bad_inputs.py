@@ -1,0 +1,393 @@
+"""Bad input as a careful new user types it: each one a named error, a clean exit, nothing computed lost.
+
+Every case runs `python -m system ...` in a fresh process, as a user would, in a scratch folder that
+holds valid systems (`loop.toml`: an integrator and a gain; `plant.toml`: the DualArmPlant alone, for
+its Integer, Boolean and String parameters; `loop.ssp`, exported from `loop.toml`) and the files the
+case writes. Asserted for each: the exit code, every culprit text on stderr, no Python traceback,
+and that nothing computed is lost: an input refused before the run writes no result file (and leaves
+an earlier one as it was); a fault during the run keeps the rows up to it, with summary.json ending
+at the last row.
+"""
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+import zipfile
+from dataclasses import dataclass, field
+
+import pytest
+from fmpy.util import read_csv
+
+LOOP = """connections = ["integrator.x -> gain.u", "gain.y -> integrator.u"]
+[experiment]
+stop_time = 0.5
+step = 0.1
+[instances.integrator]
+fmu = "{integrator}"
+parameters = { x0 = 1.0 }
+[instances.gain]
+fmu = "{gain}"
+parameters = { k = -2.0 }
+"""
+PLANT = """record = ["plant.base.x", "plant.grasped"]
+[experiment]
+stop_time = 0.05
+step = 0.01
+[instances.plant]
+fmu = "{plant}"
+parameters = { grasped0 = true }
+"""
+FAILER = '[instances.failer]\nfmu = "{fail}"\nparameters = { fail_time = 0.2 }\n'
+UNWRITABLE = "/sys/dualarm-test" if os.geteuid() == 0 else "{dir}/locked/sub"   # root may write anywhere else
+
+
+@dataclass
+class Case:
+    """argv with {placeholders}; files the case writes first; exit code; texts stderr must hold.
+
+    rows: None when the input is refused before the run (no result file may appear), else the number
+    of rows results.csv must keep.
+    """
+    argv: list
+    code: int
+    culprits: tuple
+    files: dict = field(default_factory=dict)
+    rows: int = None
+
+
+def loop(old, new, base=LOOP):
+    return {"bad.toml": base.replace(old, new, 1)}
+
+
+def plant(old, new):
+    return {"bad.toml": PLANT.replace(old, new, 1)}
+
+
+def ssp(*edits):
+    """A copy of loop.ssp with its SystemStructure.ssd edited by (regex, replacement) pairs."""
+    return {"bad.ssp": ("ssp", edits)}
+
+
+RUN_BAD = ["run", "{dir}/bad.toml", "--out", "{out}"]
+RUN_SSP = ["run", "{dir}/bad.ssp", "--out", "{out}"]
+RUN_LOOP = ["run", "{dir}/loop.toml", "--out", "{out}"]
+RUN_PLANT = ["run", "{dir}/plant.toml", "--out", "{out}"]
+CAMPAIGN_LOOP = ["campaign", "{dir}/loop.toml", "--runs", "2", "--serial", "--out", "{out}"]
+CAMPAIGN_PLANT = ["campaign", "{dir}/plant.toml", "--runs", "2", "--serial", "--out", "{out}"]
+SLIP = {"../evil.txt": "outside"}
+
+CASES = {
+    # TOML: the file, its experiment, its instances and their parameter values
+    "toml-syntax": Case(RUN_BAD, 2, ("bad.toml", "line 4"), loop("step = 0.1", "step 0.1")),
+    "toml-stop-text": Case(RUN_BAD, 2, ("[experiment] stop_time", "'ten'"), loop("stop_time = 0.5", 'stop_time = "ten"')),
+    "toml-stop-nan": Case(RUN_BAD, 2, ("stop_time", "finite"), loop("stop_time = 0.5", "stop_time = nan")),
+    "toml-step-inf": Case(RUN_BAD, 2, ("step", "finite"), loop("step = 0.1", "step = inf")),
+    "toml-step-negative": Case(RUN_BAD, 2, ("step must be > 0",), loop("step = 0.1", "step = -0.1")),
+    "toml-step-zero": Case(RUN_BAD, 2, ("step must be > 0",), loop("step = 0.1", "step = 0")),
+    "toml-start-after-stop": Case(RUN_BAD, 2, ("stop_time 0.5 must be after start_time 1.0",),
+                                  loop("stop_time = 0.5", "start_time = 1.0\nstop_time = 0.5")),
+    "toml-stop-negative": Case(RUN_BAD, 2, ("stop_time -1.0 must be after",), loop("stop_time = 0.5", "stop_time = -1.0")),
+    "toml-step-not-dividing": Case(RUN_BAD, 2, ("1.66667 times the base step 0.3", "stop_time 0.3 or 0.6"),
+                                   loop("step = 0.1", "step = 0.3")),
+    "toml-unknown-key": Case(RUN_BAD, 2, ("conections",), loop("connections =", "conections =")),
+    "toml-fmu-not-text": Case(RUN_BAD, 2, ("instances.gain.fmu must be a string",), loop('fmu = "{gain}"', "fmu = 3")),
+    "toml-step-multiple-bool": Case(RUN_BAD, 2, ("instances.gain.step_multiple must be an integer",),
+                                    loop('fmu = "{gain}"', 'fmu = "{gain}"\nstep_multiple = true')),
+    "toml-real-text": Case(RUN_BAD, 2, ("gain.k (Real)", "'heavy'"), loop("k = -2.0", 'k = "heavy"')),
+    "toml-real-bool": Case(RUN_BAD, 2, ("gain.k (Real)", "got true"), loop("k = -2.0", "k = true")),
+    "toml-unknown-parameter": Case(RUN_BAD, 2, ("parameter gain.K", "did you mean 'k'"), loop("k = -2.0", "K = -2.0")),
+    "toml-output-as-parameter": Case(RUN_BAD, 2, ("parameter gain.y is not settable",), loop("k = -2.0", "y = 1.0")),
+    "toml-connection-form": Case(RUN_BAD, 2, ("'gain.y => integrator.u'", "not of the form"),
+                                 loop("gain.y -> integrator.u", "gain.y => integrator.u")),
+    "toml-connection-variable": Case(RUN_BAD, 2, ("'gain.yy -> integrator.u'", "has no variable 'yy'"),
+                                     loop("gain.y -> integrator.u", "gain.yy -> integrator.u")),
+    "toml-connections-not-list": Case(RUN_BAD, 2, ("connections must be a list of strings",),
+                                      loop('["integrator.x -> gain.u", "gain.y -> integrator.u"]', '"integrator.x -> gain.u"')),
+    "toml-order-not-list": Case(RUN_BAD, 2, ("[experiment] order must be a list of strings",),
+                                loop("step = 0.1", 'step = 0.1\norder = "gain"')),
+    "toml-fmu-missing": Case(RUN_BAD, 2, ("instance gain: FMU not found", "Nowhere.fmu"),
+                             loop('fmu = "{gain}"', 'fmu = "Nowhere.fmu"')),
+    "toml-fmu-not-zip": Case(RUN_BAD, 2, ("instance gain: cannot read fake.fmu",),
+                             {**loop('fmu = "{gain}"', 'fmu = "fake.fmu"'), "fake.fmu": "not a zip archive"}),
+    "toml-fmu-zip-slip": Case(RUN_BAD, 2, ("instance gain", "archive entry '../evil.txt'", "outside the target folder"),
+                              {**loop('fmu = "{gain}"', 'fmu = "evil.fmu"'), "evil.fmu": ("fmu", SLIP)}),
+    "toml-scenario-unknown": Case(RUN_BAD, 2, ("scenario 'trackin'", "known: capture, tracking"),
+                                  loop("connections", 'scenario = "trackin"\nconnections')),
+    "toml-algorithm-unknown": Case(RUN_BAD, 2, ("algorithm 'newton' is unknown",),
+                                   loop("step = 0.1", 'step = 0.1\nalgorithm = "newton"')),
+    "toml-no-experiment-no-defaults": Case(RUN_BAD, 2, ("stop_time: none given", "DefaultExperiment"),
+                                           loop("[experiment]\nstop_time = 0.5\nstep = 0.1\n", "")),
+    "toml-record-unmatched": Case(RUN_BAD, 2, ("record: pattern 'gain.z*' matches no variable",),
+                                  loop("connections", 'record = ["gain.z*"]\nconnections')),
+    "toml-integer-fraction": Case(RUN_BAD, 2, ("parameter plant.n_links (Integer)", "2.5"),
+                                  plant("grasped0 = true", "grasped0 = true, n_links = 2.5")),
+    "toml-integer-range": Case(RUN_BAD, 2, ("parameter plant.n_links (Integer)", "2147483647"),
+                               plant("grasped0 = true", "grasped0 = true, n_links = 3000000000")),
+    "toml-boolean-text": Case(RUN_BAD, 2, ("parameter plant.grasped0 (Boolean)", "'no'"),
+                              plant("grasped0 = true", 'grasped0 = "no"')),
+    "toml-boolean-two": Case(RUN_BAD, 2, ("parameter plant.grasped0 (Boolean)", "got 2"),
+                             plant("grasped0 = true", "grasped0 = 2")),
+    "toml-string-number": Case(RUN_BAD, 2, ("parameter plant.object.outline (String)",),
+                               plant("grasped0 = true", 'grasped0 = true, "object.outline" = 3')),
+    # SSP: the archive, its SystemStructure.ssd and its parameter values
+    "ssp-not-zip": Case(RUN_SSP, 2, ("bad.ssp", "not an SSP archive"), {"bad.ssp": "plain text"}),
+    "ssp-zip-slip": Case(RUN_SSP, 2, ("archive entry '../evil.txt'", "outside the target folder"),
+                         {"bad.ssp": ("ssp+", SLIP)}),
+    "ssp-no-ssd": Case(RUN_SSP, 2, ("no SystemStructure.ssd",), {"bad.ssp": ("zip", {"readme.txt": "x"})}),
+    "ssp-xml-broken": Case(RUN_SSP, 2, ("SystemStructure.ssd", "line"), ssp((r"</ssd:System>", "</ssd:Sys"))),
+    "ssp-integer-text": Case(RUN_SSP, 2, ("parameter gain.k", "ssv:Integer value 'three'"),
+                             ssp((r'<ssv:Real value="-2.0" />', '<ssv:Integer value="three" />'))),
+    "ssp-real-text": Case(RUN_SSP, 2, ("parameter gain.k", "ssv:Real value 'abc'"),
+                          ssp((r'<ssv:Real value="-2.0" />', '<ssv:Real value="abc" />'))),
+    "ssp-boolean-text": Case(RUN_SSP, 2, ("parameter gain.k", "ssv:Boolean value 'maybe'"),
+                             ssp((r'<ssv:Real value="-2.0" />', '<ssv:Boolean value="maybe" />'))),
+    "ssp-integer-for-real-fraction": Case(RUN_SSP, 2, ("parameter integrator.x0", "ssv:Integer value '1.5'"),
+                                          ssp((r'<ssv:Real value="1.0" />', '<ssv:Integer value="1.5" />'))),
+    "ssp-base-step-text": Case(RUN_SSP, 2, ("baseStepSize", "'fast'"), ssp((r'baseStepSize="[^"]*"', 'baseStepSize="fast"'))),
+    "ssp-stop-before-start": Case(RUN_SSP, 2, ("stop_time -1.0 must be after",),
+                                  ssp((r'stopTime="[^"]*"', 'stopTime="-1.0"'))),
+    "ssp-connection-end-missing": Case(RUN_SSP, 2, ("connection 1 has no startElement",),
+                                       ssp((r'<ssd:Connection startElement="[a-z]+"', "<ssd:Connection"))),
+    "ssp-step-hint": Case(RUN_SSP, 2, ("osp:StepSizeHint 0.25", "component 'gain'", "not a whole multiple"),
+                          ssp((r'(<ssd:Component name="gain"[^>]*>)', r'\1<ssd:Annotations><ssc:Annotation '
+                               r'type="com.opensimulationplatform"><osp:StepSizeHint value="0.25"/></ssc:Annotation>'
+                               r'</ssd:Annotations>'))),
+    "ssp-nested-system": Case(RUN_SSP, 2, ("ssd:System 'sub' is not supported",),
+                              ssp((r"<ssd:Elements>", '<ssd:Elements><ssd:System name="sub"/>'))),
+    # --set
+    "set-real-text": Case(RUN_LOOP + ["--set", "gain.k=abc"], 2, ("parameter gain.k (Real)", "'abc'")),
+    "set-real-nan": Case(RUN_LOOP + ["--set", "gain.k=nan"], 2, ("parameter gain.k (Real)", "NaN")),
+    "set-integer-fraction": Case(RUN_PLANT + ["--set", "plant.n_links=2.5"], 2, ("plant.n_links (Integer)", "'2.5'")),
+    "set-integer-text": Case(RUN_PLANT + ["--set", "plant.n_links=abc"], 2, ("plant.n_links (Integer)", "'abc'")),
+    "set-boolean-word": Case(RUN_PLANT + ["--set", "plant.grasped0=maybe"], 2, ("plant.grasped0 (Boolean)", "'maybe'")),
+    "set-unknown-instance": Case(RUN_LOOP + ["--set", "nobody.k=1"], 2, ("no instance 'nobody'",)),
+    "set-no-value": Case(RUN_LOOP + ["--set", "gain.k"], 2, ("--set 'gain.k'", "INSTANCE.VARIABLE=VALUE")),
+    "set-twice": Case(RUN_LOOP + ["--set", "gain.k=1", "--set", "gain.k=2"], 2, ("--set gain.k given twice",)),
+    "set-misspelt": Case(RUN_LOOP + ["--set", "gain.kk=1"], 2, ("has no variable 'kk'", "did you mean 'k'")),
+    # --vary
+    "vary-arity": Case(CAMPAIGN_LOOP + ["--vary", "gain.k=normal(1)"], 2, ("'gain.k=normal(1)'", "normal() takes 2")),
+    "vary-unknown-distribution": Case(CAMPAIGN_LOOP + ["--vary", "gain.k=gauss(1,2)"], 2, ("unknown distribution 'gauss'",)),
+    "vary-nan": Case(CAMPAIGN_LOOP + ["--vary", "gain.k=uniform(nan,1)"], 2, ("'gain.k=uniform(nan,1)'", "finite")),
+    "vary-no-match": Case(CAMPAIGN_LOOP + ["--vary", "gain.kk=uniform(0,1)"], 2, ("no parameter matching 'kk'",)),
+    "vary-unknown-instance": Case(CAMPAIGN_LOOP + ["--vary", "nobody.k=uniform(0,1)"], 2, ("no instance 'nobody'",)),
+    "vary-form": Case(CAMPAIGN_LOOP + ["--vary", "gain.k"], 2, ("'gain.k'", "INSTANCE.PARAM=DIST")),
+    "vary-integer-continuous": Case(CAMPAIGN_PLANT + ["--vary", "plant.n_links=uniform(1,3)"], 2,
+                                    ("plant.n_links is of type Integer", "run 0 draws")),
+    # command-line options
+    "cli-stop-nan": Case(RUN_LOOP + ["--stop-time", "nan"], 2, ("--stop-time", "'nan'")),
+    "cli-stop-inf": Case(RUN_LOOP + ["--stop-time", "inf"], 2, ("--stop-time", "'inf'")),
+    "cli-step-text": Case(RUN_LOOP + ["--step", "fast"], 2, ("--step", "'fast'")),
+    "cli-stop-negative": Case(RUN_LOOP + ["--stop-time", "-1"], 2, ("stop_time -1.0 must be after",)),
+    "cli-step-zero": Case(RUN_LOOP + ["--step", "0"], 2, ("step must be > 0",)),
+    "cli-step-not-dividing": Case(RUN_LOOP + ["--step", "0.3"], 2, ("not a whole number",)),
+    "cli-algorithm": Case(RUN_LOOP + ["--algorithm", "newton"], 2, ("--algorithm", "invalid choice")),
+    "cli-case-without-scenario": Case(RUN_LOOP + ["--case", "1"], 2, ("names no scenario",)),
+    "cli-case-unknown": Case(["run", "tracking", "--case", "9", "--out", "{out}"], 2, ("no case '9'", "heavy, light")),
+    "cli-workers-zero": Case(CAMPAIGN_LOOP[:-3] + ["--workers", "0", "--out", "{out}"], 2, ("--workers", "got 0")),
+    "cli-workers-negative": Case(CAMPAIGN_LOOP[:-3] + ["--workers", "-1", "--out", "{out}"], 2, ("--workers", "got -1")),
+    "cli-runs-zero": Case(["campaign", "{dir}/loop.toml", "--runs", "0", "--serial"], 2, ("--runs", "got 0")),
+    "cli-seed-negative": Case(CAMPAIGN_LOOP + ["--seed", "-1"], 2, ("--seed", "got -1")),
+    "cli-scheduler-silent": Case(CAMPAIGN_LOOP[:-3] + ["--scheduler", "tcp://127.0.0.1:9", "--out", "{out}"], 2,
+                                 ("--scheduler 'tcp://127.0.0.1:9'", "no Dask scheduler answered within 5 s")),
+    "cli-scheduler-malformed": Case(CAMPAIGN_LOOP[:-3] + ["--scheduler", "no-such://x", "--out", "{out}"], 2,
+                                    ("--scheduler 'no-such://x' is not a Dask scheduler address",)),
+    "cli-serial-and-scheduler": Case(CAMPAIGN_LOOP + ["--scheduler", "tcp://127.0.0.1:9"], 2, ("not allowed with",)),
+    "cli-unknown-system": Case(["run", "nope", "--out", "{out}"], 2, ("no system 'nope'", "known: capture, tracking")),
+    "cli-fmu-as-system": Case(["run", "{gain}", "--out", "{out}"], 2, ("an FMU is not a system", "describe")),
+    "cli-missing-path": Case(["run", "{dir}/missing.toml", "--out", "{out}"], 2, ("missing.toml: no such file",)),
+    "cli-folder-as-toml": Case(["run", "{dir}/folder.toml", "--out", "{out}"], 2, ("folder.toml: is a folder",),
+                               {"folder.toml/": None}),
+    # files and folders
+    "out-is-file": Case(RUN_LOOP[:-1] + ["{dir}/afile"], 2, ("output folder", "afile: exists and is not a folder"),
+                        {"afile": "keep me"}),
+    "out-under-file": Case(RUN_LOOP[:-1] + ["{dir}/afile/sub"], 2, ("afile is a file",), {"afile": "keep me"}),
+    "out-unwritable": Case(RUN_LOOP[:-1] + [UNWRITABLE], 2, ("output folder", "cannot")),
+    "campaign-out-is-file": Case(CAMPAIGN_LOOP[:-1] + ["{dir}/afile"], 2, ("output folder", "afile"), {"afile": "keep me"}),
+    "old-results-kept": Case(RUN_LOOP + ["--set", "gain.k=heavy"], 2, ("parameter gain.k (Real)",),
+                             {"out/results.csv": "time\n0\n", "out/summary.json": "{}"}),
+    "export-missing-folder": Case(["export", "{dir}/loop.toml", "--ssp", "{dir}/no/such/x.ssp"], 2,
+                                  ("SSP archive", "its folder", "does not exist")),
+    "export-onto-folder": Case(["export", "{dir}/loop.toml", "--ssp", "{dir}"], 2, ("SSP archive", "is a folder")),
+    "export-suffix": Case(["export", "{dir}/loop.toml", "--ssp", "{dir}/x.zip"], 2, ("x.zip: must end in .ssp",)),
+    "export-unwritable": Case(["export", "{dir}/loop.toml", "--ssp", UNWRITABLE.rpartition("/")[0] + "/x.ssp"], 2,
+                              ("SSP archive", "cannot write there")),
+    "describe-missing-fmu": Case(["describe", "{dir}/none.fmu"], 2, ("none.fmu: no such FMU",)),
+    "validate-not-fmu": Case(["validate", "{dir}/fake.fmu"], 1, ("fake.fmu", "cannot read it as an FMU"),
+                             {"fake.fmu": "not a zip archive"}),
+    # faults during a run: the rows computed before them are kept
+    "fault-mid-run": Case(RUN_BAD, 3, ("failer: fmi2DoStep returned discard at t=0.2", "kept in"),
+                          loop("[instances.gain]", FAILER + "[instances.gain]"), rows=3),
+    "fault-parameter-at-initialization": Case(RUN_BAD, 3, ("plant", "base.mass must be > 0"),
+                                              plant("grasped0 = true", 'grasped0 = true, "base.mass" = -1.0'), rows=0),
+}
+
+
+def _fill(text, places):
+    for key, value in places.items():
+        text = text.replace("{" + key + "}", str(value))
+    return text
+
+
+def _zip(path, entries, base=None):
+    """A zip at `path` with the entries of the archive `base` (if any) and `entries` (name -> text)."""
+    with zipfile.ZipFile(path, "w") as archive:
+        if base is not None:
+            with zipfile.ZipFile(base) as source:
+                for info in source.infolist():
+                    archive.writestr(info, source.read(info))
+        for name, text in entries.items():
+            archive.writestr(zipfile.ZipInfo(name), text)
+
+
+def _edited_ssp(path, base, edits):
+    with zipfile.ZipFile(base) as source:
+        members = {info.filename: source.read(info) for info in source.infolist()}
+    ssd = members["SystemStructure.ssd"].decode()
+    for pattern, replacement in edits:
+        ssd, count = re.subn(pattern, replacement, ssd, count=1)
+        assert count == 1, f"the test's edit {pattern!r} matched nothing in the exported SSD"
+    members["SystemStructure.ssd"] = ssd.encode()
+    _zip(path, members)
+
+
+def _write(folder, name, content, places):
+    path = folder / name
+    if name.endswith("/"):
+        path.mkdir(parents=True)
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if isinstance(content, tuple):
+        kind, detail = content
+        {"fmu": lambda: _zip(path, detail, places["gain"]), "ssp+": lambda: _zip(path, detail, places["dir"] / "loop.ssp"),
+         "zip": lambda: _zip(path, detail), "ssp": lambda: _edited_ssp(path, places["dir"] / "loop.ssp", detail)}[kind]()
+    else:
+        path.write_text(_fill(content, places))
+
+
+@pytest.fixture(scope="module")
+def places(fmus, built_fmu, tmp_path_factory):
+    """The test FMUs' paths and a folder with loop.toml, plant.toml and loop.ssp (exported from loop.toml)."""
+    from system.ssp_export import export_ssp
+    import system
+    folder = tmp_path_factory.mktemp("valid")
+    values = {**{k: v for k, v in fmus.items() if v is not None}, "plant": built_fmu("DualArmPlant"), "dir": folder}
+    (folder / "loop.toml").write_text(_fill(LOOP, values))
+    (folder / "plant.toml").write_text(_fill(PLANT, values))
+    export_ssp(system.load_system(folder / "loop.toml"), folder / "loop.ssp")
+    return values
+
+
+def run_cli(argv, cwd, timeout=60):
+    started = time.monotonic()
+    done = subprocess.run([sys.executable, "-m", "system", *argv], cwd=cwd, capture_output=True, text=True,
+                          timeout=timeout)
+    return done, time.monotonic() - started
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_a_bad_input_is_a_named_error_and_loses_nothing(name, places, tmp_path):
+    case = CASES[name]
+    for source in ("loop.toml", "plant.toml", "loop.ssp"):
+        (tmp_path / source).write_bytes((places["dir"] / source).read_bytes())
+    here = {**places, "dir": tmp_path, "out": tmp_path / "out"}
+    for file_name, content in case.files.items():
+        _write(tmp_path, file_name, content, here)
+    if "locked" in UNWRITABLE:
+        (tmp_path / "locked").mkdir()
+        (tmp_path / "locked").chmod(0o500)
+    before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
+    done, elapsed = run_cli([_fill(a, here) for a in case.argv], tmp_path)
+    assert done.returncode == case.code, done.stderr
+    said = done.stdout if case.argv[0] == "validate" else done.stderr   # validate's report is its output
+    for culprit in case.culprits:
+        assert culprit in said, f"{culprit!r} not in:\n{said}"
+    assert "Traceback" not in done.stderr + done.stdout
+    assert elapsed < 20   # an unreachable scheduler is refused within seconds, and nothing hangs
+    assert all(p.read_bytes() == content for p, content in before.items())   # nothing the user had is touched
+    results = tmp_path / "out" / "results.csv"
+    if case.rows is None:
+        new = {p for p in tmp_path.rglob("*") if p.is_file()} - set(before)
+        assert not [p for p in new if p.name in ("results.csv", "summary.json", "campaign.csv")]
+    else:
+        summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+        assert len(results.read_text().splitlines()) == 1 + case.rows and summary["rows"] == case.rows
+        if case.rows:
+            assert summary["end_time"] == read_csv(results)["time"][-1]
+
+
+def test_the_table_is_long_enough():
+    """The issue asks for at least 40 distinct bad inputs across TOML, SSP, --set, --vary, options, files."""
+    kinds = {name.split("-")[0] for name in CASES}
+    assert len(CASES) >= 40 and {"toml", "ssp", "set", "vary", "cli", "out", "export"} <= kinds
+
+
+def test_an_unexpected_exception_is_one_line_with_a_log(places, tmp_path, monkeypatch):
+    """A bug (here: a scenario that raises) is reported in one line pointing to a log with the traceback;
+    the results computed before it are kept."""
+    text = _fill(LOOP, places)
+    (tmp_path / "loop.toml").write_text('scenario = "broken"\n' + text)
+    probe = "import sys; sys.argv[0] = 'python -m system'; " \
+            "import system.scenarios as s; s.known = lambda: ['broken']; " \
+            "import types; m = types.ModuleType('broken'); " \
+            "m.summarize = lambda data, out: 1 / 0; s.load = lambda name: m; " \
+            "from system.cli import main; sys.exit(main(sys.argv[1:]))"
+    done = subprocess.run([sys.executable, "-c", probe, "run", "loop.toml", "--out", "out"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 70 and "Traceback" not in done.stderr
+    line = done.stderr.strip().splitlines()[-1]
+    assert line.startswith("internal error") and "ZeroDivisionError" in line
+    log = line.rpartition("the traceback is in ")[2]
+    assert "Traceback" in open(log).read() and "summarize" in open(log).read()
+    os.unlink(log)
+    assert len(read_csv(tmp_path / "out" / "results.csv")) == 6          # the rows computed are kept
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["rows"] == 6
+
+
+def test_describe_lists_what_set_and_vary_need(places):
+    """`describe` of a system and of a bare FMU: every parameter with type, unit, default; inputs, outputs."""
+    done, _ = run_cli(["describe", str(places["dir"] / "plant.toml")], places["dir"])
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    row = next(line.split() for line in lines if line.split()[:1] == ["base.mass"])
+    assert row[:5] == ["base.mass", "Real", "fixed", "kg", "100.0"]
+    assert any(line.split()[:2] == ["n_links", "Integer"] for line in lines)
+    assert any(line.split()[:2] == ["grasped0", "Boolean"] and "= True" in line for line in lines)  # bound value
+    assert "  inputs (" in done.stdout and "  outputs (" in done.stdout
+    done, _ = run_cli(["describe", str(places["gain"]), "*.k"], places["dir"])
+    assert done.returncode == 0 and [line.split()[:2] for line in done.stdout.splitlines()[-2:]] == \
+        [["name", "type"], ["k", "Real"]]
+
+
+def test_a_description_without_experiment_runs_on_the_fmus_default_and_says_so(places, tmp_path):
+    text = _fill(PLANT, places).replace("[experiment]\nstop_time = 0.05\nstep = 0.01\n", "")
+    (tmp_path / "p.toml").write_text(text)
+    done, _ = run_cli(["run", "p.toml", "--stop-time", "0.05", "--out", "out"], tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "using the FMUs' DefaultExperiment: step 0.01 s (stepSize of plant)" in done.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["base_step"] == 0.01 and summary["steps"] == 5
+    assert summary["from_fmus_default_experiment"] == ["step 0.01 s (stepSize of plant)"]
+
+
+def test_a_renamed_copy_keeps_its_scenario(tmp_path):
+    """The scenario is named in the description: a copy of tracking.toml elsewhere, renamed, keeps it."""
+    from system import SYSTEMS, load_system
+    copy = tmp_path / "my_study.toml"
+    copy.write_text((SYSTEMS / "tracking.toml").read_text())
+    assert load_system(copy).scenario == "tracking"
+
+
+def test_pipe_closed_early_is_quiet(places):
+    """`python -m system describe ... | head -1`: no BrokenPipeError traceback."""
+    command = f"{sys.executable} -m system describe {places['dir'] / 'plant.toml'} | head -1"
+    done = subprocess.run(["bash", "-o", "pipefail", "-c", command], capture_output=True, text=True, timeout=60)
+    assert done.stdout.startswith("system ") and "Traceback" not in done.stderr, done.stderr
+
+
+def test_archive_entry_names():
+    from system.archives import unsafe_entry
+    assert unsafe_entry("resources/a.fmu") is None and unsafe_entry("a/./b") is None
+    assert unsafe_entry("/etc/passwd") and unsafe_entry("C:/x") and unsafe_entry("a/../../b")
+    assert unsafe_entry("..\\x")
