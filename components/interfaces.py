@@ -2,7 +2,7 @@
 
 An FMU adapter declares its ports from these tables, and `build.py` reads the
 same tables to write units, output dependencies and `InitialUnknowns` into each
-modelDescription.xml. Names, frames and units follow ../shared/INTERFACES.md.
+modelDescription.xml. Names, frames and units follow docs/interfaces.md.
 
 Joint ports exist for `MAX_LINKS` joints per arm, because an FMU's variables
 are fixed when it is built while the number of links N is a parameter: joints
