@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from system import interrupt
+from system.archives import temporary_folder
 from system import vary as vary_module
 from system.errors import Interrupted, MasterError, UsageError
 from system.outputs import output_folder
@@ -244,10 +245,12 @@ def _connect(client, workers):
     from distributed import Client, LocalCluster
     if client is None:
         _refuse_in_bootstrapping_worker()
+        import dask
+        scratch = str(temporary_folder("system-dask-"))   # Dask's scratch space, removed at exit with ours
         try:
-            with interrupt.ignored_by_children():
+            with interrupt.ignored_by_children(), dask.config.set({"temporary-directory": scratch}):
                 cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                       dashboard_address=None, silence_logs=logging.ERROR)
+                                       dashboard_address=None, silence_logs=logging.ERROR, local_directory=scratch)
         except RuntimeError as err:
             raise UsageError(f"the local Dask cluster did not start ({err}). {UNGUARDED}") from None
         return Client(cluster), cluster

@@ -17,6 +17,7 @@ import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -39,8 +40,11 @@ class Command:
     """`python -m system ARGV` in a session of its own, its stderr collected as it comes (progress bars)."""
 
     def __init__(self, argv, cwd):
+        self.temporary = Path(cwd) / "tmp"   # TMPDIR of the command: must be empty once it has exited
+        self.temporary.mkdir()
         self.process = subprocess.Popen([sys.executable, "-m", "system", *argv], cwd=cwd, stdout=subprocess.PIPE,
-                                        stderr=subprocess.PIPE, text=True, start_new_session=True)
+                                        stderr=subprocess.PIPE, text=True, start_new_session=True,
+                                        env={**os.environ, "TMPDIR": str(self.temporary)})
         self.err = []
         self.reader = threading.Thread(target=lambda: self.err.extend(iter(lambda: self.process.stderr.read(64), "")))
         self.reader.start()
@@ -61,6 +65,8 @@ class Command:
         self.process.wait(timeout=60)
         took = time.monotonic() - sent
         self.reader.join(timeout=10)
+        assert _group_gone(self.process.pid), "a process of the command (a Dask worker) outlived it"
+        assert list(self.temporary.iterdir()) == [], "temporary folders left behind"
         return out, "".join(self.err), took
 
     @property
@@ -101,6 +107,7 @@ def test_ctrl_c_stops_a_run_at_a_communication_point(tracking_toml, tmp_path, re
     assert summary["status"] == "interrupted" and summary["rows"] == len(t)
     assert summary["end_time"] == t[-1] and t[-1] == pytest.approx(stopped, abs=1e-9)
     assert 0 < t[-1] < 60 and took < EXIT_WITHIN, (delay, took)
+    print(f"Ctrl-C, run: exit {took:.2f} s after the signal, stopped at t = {t[-1]:g}")
 
 
 def _campaign_rows(out_dir):
@@ -121,6 +128,7 @@ def test_ctrl_c_stops_a_serial_campaign_keeping_finished_runs(tracking_toml, tmp
     assert [int(r["run"]) for r in rows] == list(range(len(rows))) and len(rows) < 40, "finished runs, in order"
     assert all(r["status"] == "ok" for r in rows), "the run in progress is not recorded as failed"
     assert f"{len(rows)} of 40 runs done" in out and took < EXIT_WITHIN, (delay, took)
+    print(f"Ctrl-C, serial campaign: exit {took:.2f} s after the signal, {len(rows)} runs kept")
 
 
 @pytest.mark.parametrize("repetition", REPETITIONS)
@@ -136,7 +144,7 @@ def test_ctrl_c_stops_a_dask_campaign_within_seconds(tracking_toml, tmp_path, re
     runs = [int(r["run"]) for r in rows]
     assert runs == sorted(set(runs)) and len(rows) < 60 and all(r["status"] == "ok" for r in rows)
     assert f"{len(rows)} of 60 runs done" in out and took < EXIT_WITHIN, (delay, took)
-    assert _group_gone(process.pid), "a Dask worker process outlived the campaign"
+    print(f"Ctrl-C, Dask campaign: exit {took:.2f} s after the signal, {len(rows)} runs kept")
 
 
 def test_a_stop_request_is_a_flag_inside_the_block_and_nothing_outside():
