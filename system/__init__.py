@@ -46,7 +46,8 @@ def load_system(name_or_path):
                                    "and not a .toml/.ssd/.ssp path")
     if not path.is_file():
         raise DescriptionError(f"{path}: {'is a folder' if path.is_dir() else 'no such file'}")
-    if suffix == ".toml" or path.suffix == ".toml":
+    suffix = path.suffix.lower()
+    if suffix == ".toml":
         from system.toml_format import read_toml
         return read_toml(path)
     from system import ssp
