@@ -297,8 +297,32 @@ def _run_on_dask(description, draws, table, client, workers, settings, progress)
     finally:
         bar and bar.close()
         if own is not None:
-            client.close()
-            own.close()
+            _close(client, own)
+
+
+def _silence_dask():
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
+
+
+def _close(client, cluster):
+    """Close our local cluster without Dask's complaints as its parts stop in turn.
+
+    A worker busy with a cancelled run keeps sending heartbeats while the scheduler closes and logs
+    "Failed to communicate with scheduler during heartbeat" with a traceback (seen under load after
+    Ctrl-C): noise about a shutdown we asked for, silenced in the workers and here while it lasts.
+    """
+    dask_log = logging.getLogger("distributed")
+    level = dask_log.level
+    try:
+        client.run(_silence_dask, on_error="ignore")
+    except Exception:  # a worker that is gone already cannot complain either
+        pass
+    dask_log.setLevel(logging.CRITICAL)
+    try:
+        client.close()
+        cluster.close()
+    finally:
+        dask_log.setLevel(level)
 
 
 def _collect(future, run_index, draws):

@@ -67,6 +67,14 @@ def test_every_code_block_is_fenced_with_a_known_language():
     assert not unknown, f"code blocks without one of the languages {LANGUAGES}: {unknown}"
 
 
+def test_no_link_leaves_the_repository():
+    """Every link of the README points to a file of the repository; no path climbs out of it."""
+    text = README.read_text()
+    links = re.findall(r"\]\(([^)]+)\)", text)
+    assert links and all(not re.match(r"[a-z]+:", link) and (ROOT / link).exists() for link in links), links
+    assert "../" not in text and "shared/" not in text
+
+
 def commands(code):
     """Command lines of an sh block: continuations joined, comments and blank lines dropped."""
     joined = re.sub(r"\\\n\s*", " ", code)
