@@ -20,6 +20,10 @@ HERE = Path(__file__).resolve().parent
 # script -> (what it measures, quick options)
 SCRIPTS = {
     "plant.py": ("one 10 ms `fmi2DoStep` of DualArmPlant, and where the time goes", ["--steps", "50"]),
+    "plant3d.py": ("one 10 ms `fmi2DoStep` of DualArmPlant3D (servicer, nv = 26), in units of `pin.aba`",
+                   ["--steps", "20"]),
+    "fmi_layer.py": ("the FMI layer's cost per 10 ms step, our binary vs pythonfmu 0.7.0's, same Python code",
+                     ["--steps", "100", "--repeat", "1"]),
     "master.py": ("master overhead, 3 tiny FMUs, against libcosim and bare fmpy", ["--steps", "500", "--repeat", "1"]),
     "master_tracking.py": ("the tracking system, our master vs libcosim", ["--stop-time", "0.2", "--repeat", "1"]),
     "tracking.py": ("10 s tracking run against the same equations in one Python loop",

@@ -29,7 +29,9 @@ ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 FULL = os.environ.get("README_FULL") == "1"
 QUICK_STOP, QUICK_RUNS = 10.0, 4
-QUICK_OPTIONS = {"benchmarks/plant.py": ["--steps", "50"], "benchmarks/master.py": ["--steps", "500", "--repeat", "1"],
+QUICK_OPTIONS = {"benchmarks/plant.py": ["--steps", "50"], "benchmarks/plant3d.py": ["--steps", "20"],
+                 "benchmarks/fmi_layer.py": ["--steps", "100", "--repeat", "1"],
+                 "benchmarks/master.py": ["--steps", "500", "--repeat", "1"],
                  "benchmarks/master_tracking.py": ["--stop-time", "0.2", "--repeat", "1"],
                  "benchmarks/tracking.py": ["--stop-time", "0.5", "--repeat", "1"],
                  "benchmarks/campaign.py": ["--runs", "4", "--stop-time", "0.5"],
