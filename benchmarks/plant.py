@@ -15,12 +15,10 @@ plant, both driven by random joint torques held over each step:
 Target (issue 2): a 10 ms grasped step under 300 us.
 """
 import argparse
-import ctypes
 import subprocess
 import sys
 import tempfile
 import time
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -49,31 +47,16 @@ def build_plant(folder):
     return Path(folder) / "DualArmPlant.fmu"
 
 
-def import_entry_module(fmu, folder):
-    """Import the FMU's entry module once, so that pythonfmu 0.7.0 can instantiate it more than once.
+def fmu_step_cost(fmu, values, torques):
+    """Median and mean time of one doStep (inputs set before it, outside the timing), in us.
 
-    pythonfmu 0.7.0 releases a borrowed reference to the entry module's
-    namespace at every fmi2Instantiate (see tests/conftest.py): one
-    reference is added before each instantiation.
+    The FMU is instantiated through `system.runtime.Session`, as the master does.
     """
-    with zipfile.ZipFile(fmu) as archive:
-        archive.extractall(folder)
-    sys.path.insert(0, str(Path(folder) / "resources"))
-    __import__("DualArmPlant")
-    sys.path.pop(0)
-    return sys.modules["DualArmPlant"]
-
-
-def fmu_step_cost(fmu, entry, values, torques):
-    """Median and mean time of one doStep (inputs set before it, outside the timing), in us."""
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-    description = read_model_description(str(fmu))
+    from system.runtime import Session
+    session = Session()
+    description = session.model_description(fmu)
     refs = {v.name: v for v in description.modelVariables}
-    ctypes.pythonapi.Py_IncRef(ctypes.py_object(entry.__dict__))
-    slave = FMU2Slave(guid=description.guid, unzipDirectory=extract(str(fmu)), modelIdentifier="DualArmPlant",
-                      instanceName="bench")
-    slave.instantiate()
+    slave, _ = session.instantiate(fmu, "bench")
     slave.setupExperiment(startTime=0.0)
     for name, value in values.items():
         (slave.setBoolean if refs[name].type == "Boolean" else slave.setReal)([refs[name].valueReference], [value])
@@ -87,7 +70,8 @@ def fmu_step_cost(fmu, entry, values, torques):
         slave.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
         times.append(time.perf_counter() - started)
     slave.terminate()
-    slave.freeInstance()
+    session.release(slave)
+    session.close()
     return 1e6 * np.median(times), 1e6 * np.mean(times)
 
 
@@ -172,9 +156,8 @@ def main(argv=None):
     torques = torque_sequence(args.steps)
     with tempfile.TemporaryDirectory(prefix="plant_bench_") as tmp:
         fmu = build_plant(tmp)
-        entry = import_entry_module(fmu, Path(tmp) / "entry")
         for case, values in CASES.items():
-            fmu_median, fmu_mean = fmu_step_cost(fmu, entry, values, torques)
+            fmu_median, fmu_mean = fmu_step_cost(fmu, values, torques)
             parts, rhs_per_step, plant = direct_breakdown(values, torques)
             aba, constrained = evaluation_costs(plant)
             integrate = parts["integrate"]

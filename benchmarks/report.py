@@ -11,6 +11,7 @@ each script small sizes: a check that they run, not a measurement.
 import argparse
 import os
 import platform
+import re
 import subprocess
 import sys
 import time
@@ -47,12 +48,13 @@ def machine():
 
 
 def run(script, options):
-    """The script's printed lines (the first, a header of sizes, kept), or its error."""
+    """The script's printed lines (the first, a header of sizes, kept; build.py's left out), or its error."""
     done = subprocess.run([sys.executable, str(HERE / script), *options], capture_output=True, text=True,
                           timeout=3600)
     if done.returncode != 0:
         raise SystemExit(f"{script} failed ({done.returncode}):\n{done.stdout}\n{done.stderr}")
-    return [" ".join(line.split()) for line in done.stdout.splitlines() if line.strip()]
+    built = re.compile(r"\.fmu\s+ok\s+\(")   # build.py's own lines (fmi_layer.py builds its FMUs)
+    return [" ".join(line.split()) for line in done.stdout.splitlines() if line.strip() and not built.search(line)]
 
 
 def main(argv=None):

@@ -74,7 +74,7 @@ def test_no_link_leaves_the_repository():
     text = README.read_text()
     links = re.findall(r"\]\(([^)]+)\)", text)
     assert links and all(not re.match(r"[a-z]+:", link) and (ROOT / link).exists() for link in links), links
-    assert "../" not in text and "shared/" not in text
+    assert not re.search(r"(?<!\.)\.\./", text) and "shared/" not in text    # ".../resources" is an ellipsis
 
 
 def commands(code):

@@ -121,10 +121,9 @@ def test_ctrl_c_stops_the_campaign_and_keeps_the_finished_runs(write_system, mon
         assert len(list(csv.DictReader(stream))) == 3   # what finished is on disk
 
 
-@pytest.mark.xfail(reason="needs issue 10: the FMU's reason goes to the last instance's log (one logger per process)",
-                   strict=False)
 def test_a_run_refused_at_initialization_names_the_fmus_reason(project_system):
-    """In a 3-instance system, the plant's ConfigurationError must reach the row of the run it failed."""
+    """In a 3-instance system, the plant's ConfigurationError reaches the row of the run it failed
+    (each instance's log routed to it, issue 10; it used to land in the last instance's log)."""
     table = campaign(project_system("tracking"), 2, ["plant.base.mass=uniform(-100, -50)"], seed=1, serial=True,
                      stop_time=0.05)
     assert [r["status"] for r in table.records()] == ["failed", "failed"]
