@@ -147,7 +147,7 @@ def _value_problems(qualified, variable, value):
         typed = typed_value(variable.type, value)
     except ValueError as err:
         return [f"parameter {qualified} ({variable.type}): {err}"]
-    if variable.type in ("Real", "Integer", "Enumeration"):
+    if variable.type not in ("Boolean", "String"):
         problem = bounds_problem(variable, typed)
         if problem:
             return [f"parameter {qualified} ({variable.type}) {problem}"]

@@ -13,11 +13,16 @@ them, for the FMI 2 types:
 - Boolean: true/false, or 1/0; from the command line also the words "true", "false", "1", "0".
 - String: text.
 
-It raises `ValueError` with the reason; callers add the variable's name.
+It raises `ValueError` with the reason; callers add the variable's name. FMI 3's
+types read by the same rules: Float32/Float64 as Real, the integer widths as
+Integer within their own ranges.
 """
 import math
 
 INT32 = (-2 ** 31, 2 ** 31 - 1)
+RANGES = {"Integer": INT32, "Enumeration": INT32, "Int32": INT32, "Int8": (-2 ** 7, 2 ** 7 - 1),
+          "Int16": (-2 ** 15, 2 ** 15 - 1), "Int64": (-2 ** 63, 2 ** 63 - 1), "UInt8": (0, 2 ** 8 - 1),
+          "UInt16": (0, 2 ** 16 - 1), "UInt32": (0, 2 ** 32 - 1), "UInt64": (0, 2 ** 64 - 1)}
 BOOLEAN_WORDS = {"true": True, "false": False, "1": True, "0": False}
 
 
@@ -41,16 +46,20 @@ def _number(value, kind):
     raise ValueError(f"{kind} needs a number, got {value!r}")
 
 
-def _integer(value):
+def _integer(value, kind="Integer"):
     if isinstance(value, int) and not isinstance(value, bool):
         number = value
+    elif isinstance(value, CommandLineText) and value.strip().lstrip("+-").isdigit():
+        number = int(value)   # exact, also beyond a float's 53 bits (Int64, UInt64)
     else:
         real = _number(value, "an Integer")
         if not math.isfinite(real) or not real.is_integer():
             raise ValueError(f"an Integer needs a whole number, got {value!r}")
         number = int(real)
-    if not INT32[0] <= number <= INT32[1]:
-        raise ValueError(f"an Integer must lie in [{INT32[0]}, {INT32[1]}] (fmi2Integer), got {number}")
+    low, high = RANGES[kind]
+    if not low <= number <= high:
+        which = "fmi2Integer" if kind in ("Integer", "Enumeration") else kind
+        raise ValueError(f"an Integer must lie in [{low}, {high}] ({which}), got {number}")
     return number
 
 
@@ -79,11 +88,13 @@ def _string(value):
     raise ValueError(f"a String needs text, got {value!r} (write it in quotes)")
 
 
-READERS = {"Real": _real, "Integer": _integer, "Enumeration": _integer, "Boolean": _boolean, "String": _string}
+READERS = {"Real": _real, "Float64": _real, "Float32": _real, "Boolean": _boolean, "String": _string}
 
 
 def typed_value(kind, value):
-    """`value` as the Python value of FMI 2 type `kind` (float, int, bool, str); ValueError saying why."""
+    """`value` as the Python value of FMI type `kind` (float, int, bool, str); ValueError saying why."""
+    if kind in RANGES:
+        return _integer(value, kind)
     if kind not in READERS:
         raise ValueError(f"variables of type {kind} cannot be set")
     return READERS[kind](value)
