@@ -74,8 +74,16 @@ def test_no_link_leaves_the_repository():
     """Every link of the README points to a file of the repository; no path climbs out of it."""
     text = README.read_text()
     links = re.findall(r"\]\(([^)]+)\)", text)
-    assert links and all(not re.match(r"[a-z]+:", link) and (ROOT / link).exists() for link in links), links
+    anchors = {_slug(h) for h in re.findall(r"^#+ (.*)$", text, flags=re.M)}
+    files = [link for link in links if not link.startswith("#")]
+    assert files and all(not re.match(r"[a-z]+:", link) and (ROOT / link).exists() for link in files), files
+    assert all(link[1:] in anchors for link in links if link.startswith("#")), links
     assert not re.search(r"(?<!\.)\.\./", text) and "shared/" not in text    # ".../resources" is an ellipsis
+
+
+def _slug(heading):
+    """GitHub's anchor of a heading: lower case, punctuation dropped, spaces as hyphens."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
 
 
 def commands(code):
