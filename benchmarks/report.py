@@ -29,6 +29,8 @@ SCRIPTS = {
     "master_tracking.py": ("the tracking system, our master vs libcosim", ["--stop-time", "0.2", "--repeat", "1"]),
     "tracking.py": ("10 s tracking run against the same equations in one Python loop",
                     ["--stop-time", "0.5", "--repeat", "1"]),
+    "tracking3d.py": ("10 s tracking3d run (servicer, nv = 26) against the same equations in one Python loop",
+                      ["--stop-time", "0.5", "--repeat", "1"]),
     "campaign.py": ("24 runs of 2 s tracking on 1 and 2 Dask workers", ["--runs", "4", "--stop-time", "0.5"]),
 }
 

@@ -34,6 +34,7 @@ QUICK_OPTIONS = {"benchmarks/plant.py": ["--steps", "50"], "benchmarks/plant3d.p
                  "benchmarks/master.py": ["--steps", "500", "--repeat", "1"],
                  "benchmarks/master_tracking.py": ["--stop-time", "0.2", "--repeat", "1"],
                  "benchmarks/tracking.py": ["--stop-time", "0.5", "--repeat", "1"],
+                 "benchmarks/tracking3d.py": ["--stop-time", "0.5", "--repeat", "1"],
                  "benchmarks/campaign.py": ["--runs", "4", "--stop-time", "0.5"],
                  "benchmarks/speed.py": ["--repeat", "1", "--capture-cases", "1"],
                  "benchmarks/report.py": ["--quick"]}
