@@ -228,14 +228,23 @@ def check_stated_numbers(workspace):
         assert made == stated and _robustness_header(robustness.stdout) == _robustness_header(text)
 
 
+ROBUSTNESS = "### Robustness of the tracking controller"   # the README's section of docs/robustness.py's table
+
+
+def _robustness_table(text):
+    """The text from the robustness table's header on (in the README: the one of its section)."""
+    start = text.index(ROBUSTNESS) if ROBUSTNESS in text else 0
+    return text[text.index("| at t = 5 s", start):]
+
+
 def _robustness_header(text):
-    return text[text.index("| at t = 5 s"):].splitlines()[0]
+    return _robustness_table(text).splitlines()[0]
 
 
 def _robustness_rows(text):
     """The body rows of the robustness table (the lines after its header, up to the first that is not a row)."""
     rows = []
-    for line in text[text.index("| at t = 5 s"):].splitlines()[2:]:
+    for line in _robustness_table(text).splitlines()[2:]:
         if not line.startswith("|"):
             break
         rows.append([c.strip() for c in line.strip().strip("|").split("|")])
