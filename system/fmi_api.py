@@ -18,8 +18,8 @@ C_TYPES = {
 }
 # Kind of value of each type: what a connection may join (a Real to a Float64, an Integer to any integer).
 KIND = {"Real": "real", "Float64": "real", "Float32": "real", "Boolean": "boolean", "String": "string",
-        **{t: "integer" for t in ("Integer", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64",
-                                   "UInt64")}}
+        **{t: "integer" for t in ("Integer", "Enumeration", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32",
+                                   "Int64", "UInt64")}}
 SETTER = {"real": float, "integer": int, "boolean": bool, "string": str}
 
 
@@ -110,7 +110,8 @@ class Fmi3Calls(Fmi2Calls):
         if kind == "string":
             self.slave.setString([variable.valueReference], [str(value)])
             return
-        getattr(self.slave, f"set{variable.type}")([variable.valueReference], [SETTER[kind](value)])
+        typ = "Int64" if variable.type == "Enumeration" else variable.type   # FMI 3 enumerations are Int64
+        getattr(self.slave, f"set{typ}")([variable.valueReference], [SETTER[kind](value)])
 
     def raw(self, kind, variable_type):
         """fmi3Get/Set<type>(instance, vr, nvr, values, nValues): nValues = nvr for scalars."""

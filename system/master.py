@@ -19,6 +19,7 @@ from system import propagation
 from system.errors import FmuFault
 from system.multirate import Schedule
 from system.propagation import CallFailed, get_outputs, set_inputs  # noqa: F401  (the algorithms' imports)
+from system.values import typed_value
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 LOOP_TOLERANCE, LOOP_ITERATIONS = 1e-12, 50   # defaults of [experiment] loop_tolerance, loop_iterations
@@ -96,7 +97,7 @@ class Master:
         variables = {v.name: v for v in self.models[inst.name].modelVariables}
         for name, value in component.parameterBindings.items():
             v = variables[name]
-            self._call(inst, inst.calls.name(f"Set{v.type}"), inst.calls.set_value, v, value)
+            self._call(inst, inst.calls.name(f"Set{v.type}"), inst.calls.set_value, v, typed_value(v.type, value))
 
     def _propagate(self, order):
         """Communication point update (module docstring): feedthrough inputs, then outputs; loops solved."""

@@ -31,6 +31,7 @@ from fmpy import calloc, free
 from fmpy.logging import addLoggerProxy
 
 from system import pythonfmu_compat
+from system.archives import check_archive
 from system.fmi_api import fmi_version
 
 LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
@@ -120,6 +121,7 @@ class Session:
         stat = path.stat()
         key = (str(path), stat.st_mtime_ns, stat.st_size)
         if key not in self._unpacked:
+            check_archive(path)   # an entry leaving the folder is refused by name (zipfile would rename it)
             directory = extract(str(path), unzipdir=str(self._root / f"{len(self._unpacked)}_{path.stem}"))
             self._unpacked[key] = Unpacked(path, directory, read_model_description(directory))
         return self._unpacked[key]
