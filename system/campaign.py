@@ -28,22 +28,19 @@ the same draws and the same table whatever the number of workers (see
 import logging
 import math
 import time as clock
+import uuid
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from system import campaign_journal as journal_module
 from system import interrupt
-from system.archives import temporary_folder
 from system import vary as vary_module
 from system.errors import Interrupted, MasterError, UsageError
 from system.outputs import output_folder
 from system.values import CommandLineText, typed_value
-
-SCHEDULER_TIMEOUT = 5.0   # seconds for a --scheduler address to answer
-POLL = 0.2                # seconds between looks at Ctrl-C while waiting for Dask
-UNGUARDED = ("If campaign() is called from a script, call it under `if __name__ == \"__main__\":`: Dask starts "
-             "its worker processes by importing the main script, which must not start a campaign again.")
 
 _WORKER_SESSION = None
 
@@ -54,6 +51,7 @@ class CampaignTable:
     rows: list = field(default_factory=list)
     parameters: list = field(default_factory=list)
     interrupted: bool = False
+    resumed: int = 0        # rows taken from the journal of the campaign resumed
 
     @property
     def metrics(self):
@@ -133,8 +131,8 @@ def plan(description, varies, runs, seed, models=None):
     return [f"{instance}.{name}" for _, instance, name, _ in targets], draws
 
 
-def run_one(description, run_index, parameters, stop_time=None, step=None, algorithm=None):
-    """One co-simulation with `parameters` bound; a row for the table.
+def run_one(description, run_index, parameters, stop_time=None, step=None, algorithm=None, keep_series=False):
+    """One co-simulation with `parameters` bound; a row for the table (with `keep_series`, its results too).
 
     Never raises for a failed run (an unexpected exception too is a failed row, named as an internal
     error); raises `Interrupted` when Ctrl-C stops the run in this process (a serial campaign).
@@ -149,11 +147,15 @@ def run_one(description, run_index, parameters, stop_time=None, step=None, algor
         result = system.run(description.with_overrides(parameters), stop_time=stop_time, step=step,
                             algorithm=algorithm, session=_WORKER_SESSION)
         row.update(status="ok", metrics=_numeric(result.summary.get("metrics") or _final_values(result.data)))
+        if keep_series:
+            row["series"] = result.data
     except Interrupted:
         raise
     except MasterError as err:
         partial = getattr(err, "result", None)
         metrics = _numeric(partial.summary.get("metrics", {})) if partial is not None else {}
+        if keep_series and partial is not None and partial.data is not None:
+            row["series"] = partial.data
         lines = [line.strip() for line in str(err).splitlines() if line.strip()]
         row.update(status="failed", error=" | ".join(lines)[:1000], metrics=metrics)
     except Exception as err:  # a bug in a run must not take the finished rows with it
@@ -181,34 +183,93 @@ def _numeric(metrics, prefix=""):
     return flat
 
 
+
+@dataclass(frozen=True)
+class RunSettings:
+    """What every run of a campaign shares: the experiment's overrides, and whether its series are kept."""
+    stop_time: float = None
+    step: float = None
+    algorithm: str = None
+    keep_series: bool = False
+
+    def arguments(self):
+        return self.stop_time, self.step, self.algorithm, self.keep_series
+
+
 def campaign(system_or_description, runs, vary=(), seed=0, client=None, workers=2, serial=False,
-             stop_time=None, step=None, out_dir=None, progress=False, algorithm=None):
+             stop_time=None, step=None, out_dir=None, progress=False, algorithm=None, resume=False,
+             save_series=False):
     """Run a campaign; return a `CampaignTable` (also written to out_dir/campaign.csv with plots).
 
     client : a `distributed.Client`, a scheduler address, or None for a local cluster of `workers` processes.
     serial : run in this process, one after the other, without Dask (the reference for reproducibility).
+    out_dir : where the table, its plots and the journal of finished rows go (`system.campaign_journal`).
+    resume : continue the campaign in `out_dir`: only the runs missing from its journal run.
+    save_series : keep each run's results in out_dir/runs/run_NNNNN.csv.
     Everything is checked before the first run (module docstring); `UsageError`, `WiringError` or
     `VaryError` name what is wrong.
     """
     import system
     from system.execution import checked
     _check_counts(runs, seed, workers)
+    if (resume or save_series) and out_dir is None:
+        raise UsageError("resuming a campaign and saving its series need an output folder (out_dir, --out)")
     description = (system.load_system(system_or_description) if isinstance(system_or_description, (str, Path))
                    else system_or_description)
     checked_description, models = checked(description, stop_time=stop_time, step=step, algorithm=algorithm)
     names, draws = plan(checked_description, vary, runs, seed, models)
-    out_dir = output_folder(out_dir) if out_dir is not None else None
-    settings = (stop_time, step, algorithm)
-    table = CampaignTable(parameters=names)
-    with interrupt.stop_requests():
-        if serial:
-            _run_serial(description, draws, table, settings, progress)
-        else:
-            _run_on_dask(description, draws, table, client, workers, settings, progress)
+    work = Work(description, draws, RunSettings(stop_time, step, algorithm, save_series),
+                _fmus(checked_description, models))
+    head = prior = None
     if out_dir is not None:
-        from system.campaign_plots import write_outputs
-        write_outputs(table, out_dir)
+        out_dir = output_folder(out_dir)
+        head = journal_module.header(checked_description, models, names, vary, seed, runs, save_series)
+        prior = journal_module.prior(out_dir, head, draws, resume)     # checked before anything starts
+    table = CampaignTable(parameters=names)
+    with interrupt.stop_requests(), _machinery(work, serial, client, workers) as rows_of:
+        journal = journal_module.Journal(out_dir, head, *prior) if out_dir is not None else None
+        table.rows = list(journal.rows) if journal else []
+        table.resumed = len(table.rows)
+        done = {row["run"] for row in table.rows}
+        try:
+            _collect(rows_of([i for i in range(runs) if i not in done]), table, journal,
+                     _bar(runs, len(done), progress))
+        finally:
+            if journal is not None:
+                journal.close()
+                from system.campaign_plots import write_outputs
+                write_outputs(table, out_dir)
+    table.interrupted = len(table.rows) < runs
     return table
+
+
+@dataclass(frozen=True)
+class Work:
+    """A campaign's runs, as its machinery needs them."""
+    description: object
+    draws: list
+    settings: RunSettings
+    fmus: list      # [(instance, path, guid)] every worker must hold
+
+
+def _fmus(description, models):
+    return [(c.name, str(description.fmu_path(c)), models[c.name].guid) for c in description.elements]
+
+
+def _collect(rows, table, journal, bar):
+    """`rows` into the table and the journal as they come; Ctrl-C ends it."""
+    try:
+        for row in rows:
+            if journal is not None:
+                journal.append(row)
+            row.pop("series", None)
+            table.rows.append(row)
+            bar and bar.update(1)
+    except (Interrupted, KeyboardInterrupt):
+        pass
+    finally:
+        rows.close()
+        bar and bar.close()
 
 
 def _check_counts(runs, seed, workers):
@@ -217,118 +278,43 @@ def _check_counts(runs, seed, workers):
             raise UsageError(f"{name} must be an integer >= {low}, got {value!r}")
 
 
-def _bar(runs, progress):
+def _bar(runs, done, progress):
     if not progress:
         return None
     from tqdm import tqdm
-    return tqdm(total=runs, unit="run")
+    return tqdm(total=runs, initial=done, unit="run")
 
 
-def _run_serial(description, draws, table, settings, progress):
+def _serial_rows(work, todo):
     """One run after the other in this process; Ctrl-C stops the running one at a communication point."""
-    bar = _bar(len(draws), progress)
-    try:
-        for i, parameters in enumerate(draws):
-            if interrupt.requested():
-                break
-            table.rows.append(run_one(description, i, parameters, *settings))
-            bar and bar.update(1)
-    except (Interrupted, KeyboardInterrupt):
-        pass
-    finally:
-        bar and bar.close()
-    table.interrupted = bool(interrupt.requested()) or len(table.rows) < len(draws)
+    for i in todo:
+        if interrupt.requested():
+            return
+        yield run_one(work.description, i, work.draws[i], *work.settings.arguments())
 
 
-def _connect(client, workers):
-    """(client, own cluster or None): a local cluster, or the scheduler at `client`, answering in time."""
-    from distributed import Client, LocalCluster
-    if client is None:
-        _refuse_in_bootstrapping_worker()
-        import dask
-        scratch = str(temporary_folder("system-dask-"))   # Dask's scratch space, removed at exit with ours
-        try:
-            with interrupt.ignored_by_children(), dask.config.set({"temporary-directory": scratch}):
-                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                       dashboard_address=None, silence_logs=logging.ERROR, local_directory=scratch)
-        except RuntimeError as err:
-            raise UsageError(f"the local Dask cluster did not start ({err}). {UNGUARDED}") from None
-        return Client(cluster), cluster
-    if isinstance(client, str):
-        try:
-            return Client(client, timeout=SCHEDULER_TIMEOUT), None
-        except (ValueError, TypeError) as err:
-            raise UsageError(f"--scheduler {client!r} is not a Dask scheduler address such as tcp://HOST:8786 "
-                             f"({err})") from None
-        except (OSError, TimeoutError) as err:
-            raise UsageError(f"--scheduler {client!r}: no Dask scheduler answered within {SCHEDULER_TIMEOUT:g} s "
-                             f"({type(err).__name__}: {err})") from None
-    return client, None
+def failed_row(run_index, parameters, error):
+    """The row of a run that did not run to its end for a reason outside it (its workers died...)."""
+    return {"run": run_index, "parameters": dict(parameters), "status": "failed", "metrics": {},
+            "error": error[:1000], "wall_time": math.nan}
 
 
-def _refuse_in_bootstrapping_worker():
-    """A worker process importing the user's script must not start a cluster of its own."""
-    import multiprocessing
-    if getattr(multiprocessing.current_process(), "_inheriting", False):
-        raise UsageError(f"campaign() called while a worker process was starting. {UNGUARDED}")
+@contextmanager
+def _machinery(work, serial, client, workers):
+    """rows_of(runs): a generator of their rows, in this process or on Dask workers checked (and connected) first."""
+    if serial:
+        yield lambda todo: _serial_rows(work, todo)
+        return
+    from system import campaign_dask
+    with campaign_dask.connected(client, workers) as (client, own):
+        reports = campaign_dask.prepare(client, own)
+        pool = campaign_dask.WorkerPool(client, lambda i, address: _submit(client, work, i, address),
+                                        lambda i, error: failed_row(i, work.draws[i], error), work.fmus, reports)
+        pool.start()
+        yield pool.rows
 
 
-def _run_on_dask(description, draws, table, client, workers, settings, progress):
-    """Submit every run; collect rows as they finish, looking at Ctrl-C every `POLL` seconds."""
-    from distributed import as_completed
-    client, own = _connect(client, workers)
-    bar = _bar(len(draws), progress)
-    try:
-        futures = [client.submit(run_one, description, i, p, *settings, pure=False) for i, p in enumerate(draws)]
-        index = {future.key: i for i, future in enumerate(futures)}
-        finished = as_completed(futures)
-        while not finished.is_empty() and not interrupt.requested():
-            if not finished.has_ready():
-                clock.sleep(POLL)
-                continue
-            for future in finished.next_batch(block=False):
-                table.rows.append(_collect(future, index[future.key], draws))
-                bar and bar.update(1)
-        if len(table.rows) < len(draws):
-            client.cancel(futures)
-            table.interrupted = True
-    except KeyboardInterrupt:
-        table.interrupted = True
-    finally:
-        bar and bar.close()
-        if own is not None:
-            _close(client, own)
-
-
-def _silence_dask():
-    logging.getLogger("distributed").setLevel(logging.CRITICAL)
-
-
-def _close(client, cluster):
-    """Close our local cluster without Dask's complaints as its parts stop in turn.
-
-    A worker busy with a cancelled run keeps sending heartbeats while the scheduler closes and logs
-    "Failed to communicate with scheduler during heartbeat" with a traceback (seen under load after
-    Ctrl-C): noise about a shutdown we asked for, silenced in the workers and here while it lasts.
-    """
-    dask_log = logging.getLogger("distributed")
-    level = dask_log.level
-    try:
-        client.run(_silence_dask, on_error="ignore")
-    except Exception:  # a worker that is gone already cannot complain either
-        pass
-    dask_log.setLevel(logging.CRITICAL)
-    try:
-        client.close()
-        cluster.close()
-    finally:
-        dask_log.setLevel(level)
-
-
-def _collect(future, run_index, draws):
-    """The row a Dask future returned, or a failed row naming what Dask raised instead (a dead worker)."""
-    try:
-        return future.result()
-    except Exception as err:  # run_one never raises: this is Dask's (KilledWorker, a lost scheduler...)
-        return {"run": run_index, "parameters": dict(draws[run_index]), "status": "failed", "metrics": {},
-                "error": f"Dask: {type(err).__name__}: {err}"[:1000], "wall_time": math.nan}
+def _submit(client, work, run_index, address):
+    return client.submit(run_one, work.description, run_index, work.draws[run_index], *work.settings.arguments(),
+                         key=f"campaign-run-{run_index}-{uuid.uuid4().hex[:12]}", workers=[address],
+                         allow_other_workers=False)

@@ -22,6 +22,10 @@ def add_campaign_parser(commands):
     where.add_argument("--workers", type=integer_at_least(1), help="worker processes of the local cluster (2)")
     where.add_argument("--serial", action="store_true", help="run in this process, without Dask")
     campaign.add_argument("--out", type=Path, help="output folder (default: out/NAME-campaign)")
+    campaign.add_argument("--resume", type=Path, metavar="DIR",
+                          help="continue the interrupted campaign in DIR: only its missing runs run")
+    campaign.add_argument("--save-series", action="store_true",
+                          help="keep each run's results as DIR/runs/run_NNNNN.csv")
     add_experiment_options(campaign)
     return campaign
 
@@ -36,16 +40,30 @@ def cmd_campaign(args):
     description = system.load_system(args.name)
     for name, value in parse_assignments(args.set).items():
         description.set_parameter(name, value)
-    out = args.out or Path("out") / f"{description.name}-campaign"
+    out = _output_folder(args, description)
     with interrupt.stop_requests():
         table = campaign(description, args.runs, args.vary, seed=args.seed, client=args.scheduler,
                          workers=args.workers or 2, serial=args.serial, out_dir=out, progress=True,
-                         **experiment_overrides(args))
+                         resume=args.resume is not None, save_series=args.save_series, **experiment_overrides(args))
         stopped = interrupt.requested()
     failed = sum(row["status"] != "ok" for row in table.rows)
     state = "interrupted: " if table.interrupted else ""
-    print(f"{description.name} campaign: {state}{len(table.rows)} of {args.runs} runs done, {failed} failed; "
+    resumed = f" ({table.resumed} of them from the campaign resumed)" if args.resume is not None else ""
+    print(f"{description.name} campaign: {state}{len(table.rows)} of {args.runs} runs done{resumed}, {failed} failed; "
           f"table and plots in {out}")
+    if table.interrupted:
+        print(f"continue it with: --resume {out}", file=sys.stderr)
     if stopped and not table.interrupted:
         print("interrupted after the last run: the table is complete", file=sys.stderr)
     return 128 + (stopped or 2) if table.interrupted or stopped else 0
+
+
+def _output_folder(args, description):
+    """--resume DIR is the output folder; --out, if given too, must name the same one."""
+    if args.resume is not None:
+        if args.out is not None and args.out.resolve() != args.resume.resolve():
+            from system.errors import UsageError
+            raise UsageError(f"--out {args.out} and --resume {args.resume}: a resumed campaign writes where it "
+                             f"started; give --resume alone")
+        return args.resume
+    return args.out or Path("out") / f"{description.name}-campaign"

@@ -28,6 +28,7 @@ PYTHON_FMUS = {
     "tsys_counter.py": ("counter", {"n": [], "even": []}, {}),
     "tsys_fail.py": ("fail", {"t": []}, {}),
     "tsys_latch.py": ("latch", {"u_init": []}, {}, {"u_init": ["u"]}),
+    "tsys_crash.py": ("crash", {"y": []}, {}),
 }
 
 
