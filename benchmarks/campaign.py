@@ -6,15 +6,18 @@ Measured side by side in one invocation (these machines are noisy):
 - a bare serial loop of `system.run` in this process, one Session (the floor),
 - `campaign(..., serial=True)` (the same loop plus parameter draws and table rows),
 - `campaign` on a local Dask cluster of 1 worker process and of 2 (cluster start-up excluded:
-  a warm-up campaign runs first on the same cluster).
+  a warm-up campaign runs first on the same cluster), configured as a campaign's own cluster,
+- the same runs on 2 workers submitted to Dask's scheduler all at once (`client.map`), without the
+  campaign's one-run-per-worker hand-out (`system.campaign_dask`, which a worker's death needs).
 Prints runs per minute, the 2-worker / 1-worker ratio (target >= 1.8 on 2 cores) and the
-overhead per run of the campaign machinery against the bare loop.
+overhead per run of the campaign machinery against the bare loop and against Dask's own scheduling.
 """
 import argparse
 import time
 
 import system
 from system.campaign import campaign, plan, run_one
+from system.campaign_cluster import WORKER_CONFIG
 
 VARY = ["controller.arm?.link[123].mass=scale(uniform(0.9, 1.1))", "plant.object.x0=uniform(1.45, 1.55)"]
 
@@ -27,15 +30,22 @@ def bare_loop(description, draws, stop_time):
     return time.perf_counter() - started
 
 
-def on_cluster(description, runs, stop_time, workers):
+def on_cluster(description, runs, stop_time, workers, all_at_once=False):
+    import dask
     from distributed import Client, LocalCluster
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                      silence_logs=40) as cluster, Client(cluster) as client:
+    with dask.config.set(WORKER_CONFIG), \
+            LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                         silence_logs=40) as cluster, Client(cluster) as client:
         client.run(run_one, description, -1, {}, stop_time)   # warm-up on every worker: imports, FMUs loaded
         started = time.perf_counter()
-        table = campaign(description, runs, VARY, seed=1, client=client, stop_time=stop_time)
+        if all_at_once:
+            _, draws = plan(description, VARY, runs, seed=1)
+            rows = client.gather(client.map(run_one, [description] * runs, range(runs), draws,
+                                            [stop_time] * runs, pure=False))
+        else:
+            rows = campaign(description, runs, VARY, seed=1, client=client, stop_time=stop_time).rows
         wall = time.perf_counter() - started
-    assert all(r["status"] == "ok" for r in table.rows), [r.get("error") for r in table.rows]
+    assert all(r["status"] == "ok" for r in rows), [r.get("error") for r in rows]
     return wall
 
 
@@ -54,14 +64,17 @@ def main():
     serial = time.perf_counter() - started
     one = on_cluster(description, args.runs, args.stop_time, 1)
     two = on_cluster(description, args.runs, args.stop_time, 2)
+    at_once = on_cluster(description, args.runs, args.stop_time, 2, all_at_once=True)
     per_minute = {name: 60 * args.runs / wall for name, wall in
-                  (("bare loop", bare), ("campaign serial", serial), ("dask 1 worker", one), ("dask 2 workers", two))}
+                  (("bare loop", bare), ("campaign serial", serial), ("dask 1 worker", one), ("dask 2 workers", two),
+                   ("dask 2, client.map", at_once))}
     print(f"{args.runs} runs of {args.system}, {args.stop_time:g} s each")
     for name, rate in per_minute.items():
-        print(f"  {name:16s} {rate:7.1f} runs/min")
+        print(f"  {name:18s} {rate:7.1f} runs/min")
     print(f"  2 workers / 1 worker            = {one / two:.2f}x  (target >= 1.8)")
     print(f"  overhead per run, serial campaign vs bare loop = {(serial - bare) / args.runs * 1e3:.1f} ms")
     print(f"  overhead per run, 1 Dask worker vs bare loop  = {(one - bare) / args.runs * 1e3:.1f} ms")
+    print(f"  2 workers, one run per worker vs client.map   = {(two - at_once) / args.runs * 1e3:+.1f} ms per run")
 
 
 if __name__ == "__main__":

@@ -5,24 +5,28 @@
 
 Each run is one full co-simulation (`system.run`) in a Dask worker process; by
 default a local cluster of worker processes on this machine, or any cluster
-given as a `distributed.Client` (or its scheduler address). Every worker keeps
-one `system.Session` for all the runs it executes, so each FMU is extracted and
-its library loaded once per worker process, not once per run (instances are
-created per run: pythonfmu 0.7.0 has no fmi2Reset in Python, so a fresh
-instance is the only way back to a clean initial state).
+given as a `distributed.Client` (or its scheduler address): `system.campaign_cluster`.
+Every worker keeps one `system.Session` for all the runs it executes, so each FMU
+is extracted and its library loaded once per worker process, not once per run
+(instances are created per run: pythonfmu 0.7.0 has no fmi2Reset in Python, so a
+fresh instance is the only way back to a clean initial state).
 
 Everything is checked before the first run: the system (as for a run, with
 its nominal values), every run's drawn values against their variables' types
 (an Integer parameter drawn from a continuous distribution is refused), the
-output folder, and the Dask scheduler (it must answer within
-`SCHEDULER_TIMEOUT` seconds).
+output folder and, to resume, the journal there (`system.campaign_journal`),
+the Dask scheduler (it must answer within `SCHEDULER_TIMEOUT` seconds) and
+every worker (the project and the FMUs there: `system.campaign_remote`).
 
 A run that fails (an FMU refuses its parameters, a fault while stepping) is a
-row with status "failed" and its error; the campaign goes on. Ctrl-C (or
-SIGTERM) stops it: a serial campaign at the running run's next communication
-point, a Dask campaign within a second or two (the runs in flight are
-cancelled); the rows that finished are kept and written. The same seed gives
-the same draws and the same table whatever the number of workers (see
+row with status "failed" and its error; a run that kills its worker process
+goes to another worker once, then is a failed row "worker process died"
+(`system.campaign_dask`); the campaign goes on. Rows go to out_dir/campaign.jsonl
+as they finish, so that `resume=True` computes only the runs missing there.
+Ctrl-C (or SIGTERM) stops it: a serial campaign at the running run's next
+communication point, a Dask campaign within a second or two (the runs in flight
+are cancelled); the rows that finished are kept and written. The same seed
+gives the same draws and the same table whatever the number of workers (see
 `system.vary`).
 """
 import logging
@@ -305,16 +309,17 @@ def _machinery(work, serial, client, workers):
     if serial:
         yield lambda todo: _serial_rows(work, todo)
         return
-    from system import campaign_dask
-    with campaign_dask.connected(client, workers) as (client, own):
-        reports = campaign_dask.prepare(client, own)
-        pool = campaign_dask.WorkerPool(client, lambda i, address: _submit(client, work, i, address),
+    from system import campaign_cluster, campaign_dask
+    with campaign_cluster.connected(client, workers) as (client, own):
+        reports = campaign_cluster.prepare(client, own)
+        pool = campaign_dask.WorkerPool(client, lambda i: _task(work, i),
                                         lambda i, error: failed_row(i, work.draws[i], error), work.fmus, reports)
         pool.start()
         yield pool.rows
 
 
-def _submit(client, work, run_index, address):
-    return client.submit(run_one, work.description, run_index, work.draws[run_index], *work.settings.arguments(),
-                         key=f"campaign-run-{run_index}-{uuid.uuid4().hex[:12]}", workers=[address],
-                         allow_other_workers=False)
+def _task(work, run_index):
+    """(function, arguments, key) of the Dask task of run `run_index`: `run_one`, its start on record."""
+    from system.campaign_dask import announced
+    arguments = (run_one, work.description, run_index, work.draws[run_index], *work.settings.arguments())
+    return announced, arguments, f"campaign-run-{run_index}-{uuid.uuid4().hex[:12]}"

@@ -113,8 +113,10 @@ def test_a_worker_killed_mid_campaign_loses_no_run(cluster, write_system, tmp_pa
         [(r["run"], r["status"], repr(r["crash.x"]), repr(r["final.crash.y"])) for r in serial]
     computed = starts(journal)
     assert len(computed[x]) == 2 and cluster.group_of(computed[x][1]) != victim, "the run in flight ran elsewhere"
-    assert sorted(len(pids) for pids in computed.values()) == [1] * 19 + [2]
-    print(f"worker {victim} killed while running x = {x!r}: computed again by the other, 20 rows as serial")
+    again = [x for x, pids in computed.items() if len(pids) > 1]   # the run killed, and maybe the one before it
+    assert len(computed) == 20 and all(len(p) <= 2 for p in computed.values()) and 1 <= len(again) <= 2, computed
+    print(f"worker {victim} killed while running x = {x!r}: computed again by the other, 20 rows as serial, "
+          f"{len(again)} runs computed twice")
 
 
 def _kill_a_worker_running_a_run(cluster, command, out, journal, timeout=120):
