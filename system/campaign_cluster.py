@@ -22,6 +22,22 @@ WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 _log = logging.getLogger("system.campaign")
 
 
+_LOST_ROWS_LOGGERS = ("distributed.scheduler", "distributed.client")
+
+
+class _LostRowsFilter(logging.Filter):
+    """Drops Dask's complaints about the row of a run lost with its worker: the pool runs it again, and says so.
+
+    ("Removing worker ... caused the cluster to lose already computed task(s) ... {'campaign-run-7-...'}",
+    "Couldn't gather keys ...": the scheduler's and the client's words for it, in this process.)
+    """
+
+    def filter(self, record):
+        message = record.getMessage()
+        ours = "campaign-run-" in message and ("lose already computed" in message or "Couldn't gather" in message)
+        return not ours
+
+
 @contextmanager
 def connected(client, workers):
     """(client, whether its cluster is ours) for the block: a local cluster, a scheduler's address, or a Client.
@@ -31,9 +47,14 @@ def connected(client, workers):
     """
     given = client
     client, cluster = connect(client, workers)
+    quiet = _LostRowsFilter()
+    for name in _LOST_ROWS_LOGGERS:
+        logging.getLogger(name).addFilter(quiet)
     try:
         yield client, cluster is not None
     finally:
+        for name in _LOST_ROWS_LOGGERS:
+            logging.getLogger(name).removeFilter(quiet)
         if cluster is not None:
             close(client, cluster)
         elif client is not given:

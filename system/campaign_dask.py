@@ -77,6 +77,7 @@ class WorkerPool:
         self.checking = {}      # address -> future of its check
         self.usable = {}        # address -> {"host", "python", "pid"}
         self.refused = {}       # address -> problem
+        self.threads = {}       # address -> its number of threads
         self.deaths = {}        # run -> [(address, pid)] of the workers that died running it
         self.losses = {}        # run -> times Dask lost it without a death (cancelled, row lost)
         self.ready = []         # rows made outside a completion (a run whose second worker died)
@@ -175,9 +176,11 @@ class WorkerPool:
             return
         self._looked = clock.monotonic()
         try:
-            alive = set(self.client.scheduler_info(n_workers=-1)["workers"])
+            workers = self.client.scheduler_info(n_workers=-1)["workers"]
         except (OSError, TimeoutError) as err:
             raise UsageError(f"the Dask scheduler stopped answering ({type(err).__name__}: {err})") from None
+        alive = set(workers)
+        self.threads.update({address: info.get("nthreads", 1) for address, info in workers.items()})
         for address in [a for a in self.busy if a not in alive]:
             self._died(address)
         for address in [a for a in self.checking if a not in alive]:
@@ -195,11 +198,15 @@ class WorkerPool:
     def _assign(self):
         """Fill the workers' slots in run order; a run that a worker died running goes alone to an idle worker.
 
+        A worker of several threads gets one run at a time: two would run at once, and a death could not
+        be charged to one of them.
+
         Alone: the row of a run finished before it, not yet here when the worker dies, would die with it.
         """
         for address in self.usable:
             entries = self.busy.setdefault(address, [])
-            while len(entries) < SLOTS and self.pending and not any(run in self.deaths for run, _ in entries):
+            slots = SLOTS if self.threads.get(address) == 1 else 1   # more threads would run both at once
+            while len(entries) < slots and self.pending and not any(run in self.deaths for run, _ in entries):
                 if self.pending[0] in self.deaths and entries:
                     break
                 run = self.pending.popleft()
