@@ -19,6 +19,7 @@ re-instantiating versus fmi2Reset between runs.
 import argparse
 import copy
 import ctypes
+import logging
 import sys
 import tempfile
 import time
@@ -244,6 +245,49 @@ def time_reuse(desc, session, cycles=50):
     return fresh, reset
 
 
+LOOP_SCRIPTS = ("tsys_integrator.py", "tsys_gain.py", "tsys_affine.py")
+
+
+def loop_descriptions(folder, n_steps):
+    """Three loop systems from plain pythonfmu FMUs (no declared dependencies, as most exporters write them):
+    an integrator in a loop with a feedthrough gain, resolved and broken by hand, and a true algebraic
+    loop of two affine feedthrough FMUs (y1 = 0.5 u1 + 0.7 + 0.3 t, y2 = -2 u2: a c = -1, so the plain fixed
+    point oscillates and the solution moves from point to point)."""
+    from pythonfmu.builder import FmuBuilder
+    plain = Path(folder) / "plain"
+    plain.mkdir(exist_ok=True)
+    paths = {}
+    for script in LOOP_SCRIPTS:
+        fmu = Path(FmuBuilder.build_FMU(ROOT / "tests" / "system" / "fmus" / script, dest=plain))
+        paths[script] = fmu if fmu.is_absolute() else plain / fmu
+    experiment = DefaultExperiment(0.0, n_steps * H)
+    resolved = SystemDescription(
+        name="loop", elements=[Component("integ", str(paths["tsys_integrator.py"]), {"x0": 1.0}),
+                               Component("gain", str(paths["tsys_gain.py"]), {"k": -1.0})],
+        connections=[Connection("integ", "x", "gain", "u"), Connection("gain", "y", "integ", "u")],
+        defaultExperiment=experiment, baseStepSize=H)
+    broken = resolved.with_overrides(loopBreaks=[Connection("gain", "y", "integ", "u")])
+    true_loop = SystemDescription(
+        name="algebraic", elements=[Component("one", str(paths["tsys_affine.py"]), {"a": 0.5, "b": 0.7, "r": 0.3}),
+                                    Component("two", str(paths["tsys_affine.py"]), {"a": -2.0})],
+        connections=[Connection("one", "y", "two", "u"), Connection("two", "y", "one", "u")],
+        defaultExperiment=experiment, baseStepSize=H)
+    return {"loop resolved": resolved, "loop broken by hand": broken, "true algebraic loop": true_loop}
+
+
+def time_loop(desc, session):
+    result = system.run(desc, session=session)
+    loops = [l for l in result.summary.get("algebraic_loops", []) if l["mode"] == "communication points"]
+    return result.summary["wall_time"], (loops[0]["sweeps_per_solve"] if loops else None)
+
+
+def loop_rows(folder, session, n_steps, repeat):
+    """Seconds per communication point of each loop system (best of `repeat`, interleaved), and sweeps per solve."""
+    systems = loop_descriptions(folder, n_steps)
+    logging.getLogger("system.master").setLevel(logging.ERROR)   # the loops' tear variables, said once per run
+    return interleaved(repeat, {name: (time_loop, (desc, session)) for name, desc in systems.items()})
+
+
 def interleaved(repeat, methods):
     """{name: (best seconds, last value)}, the methods run round-robin so that load drifts hit all alike."""
     runs = {name: [] for name in methods}
@@ -274,6 +318,7 @@ def main(argv=None):
             print(f"fmpy container: not built ({type(err).__name__}: {err})")
         rows = interleaved(args.repeat, methods)
         fresh, reset = time_reuse(desc, session)
+        loops = loop_rows(folder, session, args.steps // 4, args.repeat)
     print(f"{n} instances x {args.steps} steps of {H:g} s, best of {args.repeat}; us per instance per step:")
     reference = rows["our master"][1]
     for name, (seconds, value) in rows.items():
@@ -290,6 +335,13 @@ def main(argv=None):
           f"libcosim's: {(rows['libcosim'][0] - raw) * per:.2f}")
     reset_text = f"{reset * 1e3:.3f} ms" if isinstance(reset, float) else reset
     print(f"between runs: free + instantiate + initialize {fresh * 1e3:.3f} ms, fmi2Reset + initialize {reset_text}")
+    points = args.steps // 4
+    print(f"algebraic loops, 2 instances x {points} communication points, best of {args.repeat}; us per point:")
+    for name, (seconds, sweeps) in loops.items():
+        extra = "" if sweeps is None else f"   ({sweeps:.2f} sweeps of the loop per point)"
+        print(f"  {name:22s} {seconds / points * 1e6:8.2f}{extra}")
+    ratio = loops["loop resolved"][0] / loops["loop broken by hand"][0]
+    print(f"  resolved / broken by hand = {ratio:.2f}  (target < 1.3)")
     return 0
 
 

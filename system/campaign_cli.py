@@ -29,11 +29,11 @@ def add_campaign_parser(commands):
 def cmd_campaign(args):
     import logging
     from system.campaign import campaign
-    from system.cli import experiment_overrides, parse_assignments
+    from system.cli import experiment_overrides, parse_assignments, with_exchange_options
     if not args.verbose:   # the Dask client logs every connection at INFO (set when distributed is imported)
         import distributed  # noqa: F401
         logging.getLogger("distributed").setLevel(logging.WARNING)
-    description = system.load_system(args.name)
+    description = with_exchange_options(system.load_system(args.name), args)
     for name, value in parse_assignments(args.set).items():
         description.set_parameter(name, value)
     out = args.out or Path("out") / f"{description.name}-campaign"

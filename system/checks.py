@@ -8,13 +8,16 @@ run's times by `system.experiment`'s rule.
 import difflib
 from collections import Counter
 
-from system import experiment, graph, scenarios
+import math
+
+from system import experiment, scenarios
 from system.description import match_recorded
 from system.errors import WiringError
+from system.fmi_api import KIND, fmi_version
 from system.values import bounds_problem, typed_value
 
 SETTABLE_CAUSALITIES = ("parameter", "input")
-TRANSFERABLE = ("Real", "Integer", "Boolean")
+TRANSFERABLE = ("real", "integer", "boolean")   # kinds of value a connection carries (system.fmi_api.KIND)
 
 FEEDTHROUGH_MODES = ("propagated", "sampled")
 
@@ -38,7 +41,21 @@ def load_models(description, session):
         if models[component.name].coSimulation is None:
             problems.append(f"instance {component.name}: {path.name} is not a co-simulation FMU")
             del models[component.name]
+            continue
+        problems += [f"instance {component.name}: {path.name} {need}" for need in unsupported_needs(models[component.name])]
     return models, problems
+
+
+def unsupported_needs(md):
+    """What an FMI 3 FMU needs that this master does not do (event mode, clocks), in words; [] if nothing."""
+    if fmi_version(md) != 3:
+        return []
+    needs = []
+    clocks = [v.name for v in md.modelVariables if v.type == "Clock"]
+    if clocks:
+        needs.append(f"has clocks ({', '.join(clocks[:5])}), which need event mode; this master runs FMI 3 "
+                     f"co-simulation without event mode")
+    return needs
 
 
 def check(description, models, problems=()):
@@ -49,9 +66,30 @@ def check(description, models, problems=()):
     problems += check_parameters(description, variables)
     problems += check_settings(description, variables)
     if not problems:
-        problems += [f"algebraic loop: {text}" for text in graph.algebraic_loops(description, models)]
+        problems += loop_problems(description, models)
     if problems:
         raise WiringError(problems)
+
+
+def loop_problems(description, models):
+    """An algebraic loop must have a connected Real output to iterate on (a tear variable)."""
+    from system import graph
+    real_outputs = {f"{c.startElement}.{c.startConnector}" for c in description.connections
+                    if KIND.get(_type_of(models, c.startElement, c.startConnector)) == "real"}
+    problems = []
+    for initial in (False, True):
+        if not initial and description.feedthrough == "sampled":
+            continue
+        try:
+            graph.loops_with_tears(description, models, initial, candidates=real_outputs)
+        except ValueError as err:
+            problems.append(f"algebraic loop{' in initialization mode' if initial else ''}: {err}; "
+                            f"break it with break_loops = [\"a.y -> b.u\"]")
+    return problems
+
+
+def _type_of(models, instance, name):
+    return next((v.type for v in models[instance].modelVariables if v.name == name), None)
 
 
 def _lookup(variables, instance, name, where):
@@ -99,9 +137,9 @@ def _pair_problems(c, start, end):
     if end.causality != "input":
         problems.append(f"connection '{c}': end {c.endElement}.{c.endConnector} is "
                         f"{'an' if end.causality == 'output' else 'a'} {end.causality}, expected an input")
-    if start.type != end.type:
+    if KIND.get(start.type, start.type) != KIND.get(end.type, end.type):
         problems.append(f"connection '{c}': type mismatch, {start.type} -> {end.type}")
-    elif start.type not in TRANSFERABLE:
+    elif KIND.get(start.type) not in TRANSFERABLE:
         problems.append(f"connection '{c}': {start.type} connections are not supported")
     unit_a, unit_b = unit_of(start), unit_of(end)
     if unit_a and unit_b and unit_a != unit_b:
@@ -154,6 +192,18 @@ def _value_problems(qualified, variable, value):
     return []
 
 
+def _loop_setting_problems(description):
+    problems = []
+    tolerance, iterations = description.loopTolerance, description.loopIterations
+    if tolerance is not None and not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance > 0):
+        problems.append(f"loop_tolerance must be a finite number > 0, got {tolerance!r}")
+    if iterations is not None and (isinstance(iterations, bool) or not isinstance(iterations, int) or iterations < 2):
+        problems.append(f"loop_iterations must be an integer >= 2, got {iterations!r}")
+    if description.fmiVersion not in (2, 3):
+        problems.append(f"fmi must be 2 or 3, got {description.fmiVersion!r}")
+    return problems
+
+
 def check_settings(description, variables):
     """Step multiples, algorithm, explicit order, loop breaks and record patterns."""
     from system.algorithms import ALGORITHMS  # imported late: the algorithms import this package
@@ -174,6 +224,7 @@ def check_settings(description, variables):
         problems += [f"order: instance {n!r} appears {k} times" for n, k in Counter(order).items() if k > 1]
     if description.feedthrough not in FEEDTHROUGH_MODES:
         problems.append(f"feedthrough: {description.feedthrough!r} is not one of {', '.join(FEEDTHROUGH_MODES)}")
+    problems += _loop_setting_problems(description)
     known = set(description.connections)
     problems += [f"break_loops: '{c}' is not a connection of the system" for c in description.loopBreaks
                  if c not in known]

@@ -31,7 +31,7 @@ from pathlib import Path
 import system
 from system import interrupt, scenarios
 from system.algorithms import ALGORITHMS
-from system.description import FMU_FOLDER
+from system.description import FMU_FOLDER, Connection
 from system.errors import DescriptionError, FmuFault, Interrupted, UsageError, WiringError
 from system.values import CommandLineText
 
@@ -46,6 +46,17 @@ def finite_seconds(text):
         raise argparse.ArgumentTypeError(f"must be a number of seconds, got {text!r}") from None
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"must be a finite number of seconds, got {text!r}")
+    return value
+
+
+def positive_number(text):
+    """argparse type: a finite number > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
     return value
 
 
@@ -64,14 +75,44 @@ def integer_at_least(low):
 
 
 def add_experiment_options(parser):
-    """Options that override the description's experiment (shared by run and campaign)."""
+    """Options that override the description's experiment and exchange (shared by run, campaign, export)."""
     parser.add_argument("--stop-time", type=finite_seconds, help="stop time in s (default: the description's)")
     parser.add_argument("--step", type=finite_seconds, help="base communication step in s")
     parser.add_argument("--algorithm", choices=sorted(ALGORITHMS))
+    add_exchange_options(parser)
+
+
+def add_exchange_options(parser):
+    """How values are exchanged: feedthrough, loop breaks, loop convergence, which FMI build."""
+    parser.add_argument("--feedthrough", choices=("propagated", "sampled"),
+                        help="propagated (default): feedthrough without delay, loops solved; sampled: libcosim's exchange")
+    parser.add_argument("--break", dest="breaks", action="append", default=[], metavar='"A.Y -> B.U"',
+                        help="evaluate this connection with the previous value (repeatable): breaks a loop by hand")
+    parser.add_argument("--loop-tolerance", type=positive_number, help="algebraic loops: convergence tolerance (1e-12)")
+    parser.add_argument("--loop-iterations", type=integer_at_least(2), help="algebraic loops: sweeps allowed (50)")
+    parser.add_argument("--fmi", type=int, choices=(2, 3), help="run on the FMI 2 (default) or FMI 3 builds")
 
 
 def experiment_overrides(args):
     return {"stop_time": args.stop_time, "step": args.step, "algorithm": args.algorithm}
+
+
+def with_exchange_options(description, args):
+    """The description with --feedthrough, --break, --loop-* and --fmi applied (a copy)."""
+    fields = {}
+    if getattr(args, "feedthrough", None):
+        fields["feedthrough"] = args.feedthrough
+    if getattr(args, "breaks", None):
+        try:
+            added = [Connection.parse(text) for text in args.breaks]
+        except ValueError as err:
+            raise UsageError(f"--break: {err}") from None
+        fields["loopBreaks"] = list(description.loopBreaks) + [c for c in added if c not in description.loopBreaks]
+    for option, name in (("loop_tolerance", "loopTolerance"), ("loop_iterations", "loopIterations"),
+                         ("fmi", "fmiVersion")):
+        if getattr(args, option, None) is not None:
+            fields[name] = getattr(args, option)
+    return description.with_overrides(**fields) if fields else description
 
 
 def build_parser():
@@ -90,9 +131,14 @@ def build_parser():
     validate = commands.add_parser("validate", help="validate FMUs (default: every FMU in fmus/)")
     validate.add_argument("paths", nargs="*", type=Path, metavar="FMU")
     commands.add_parser("list", help="list the systems")
-    export = commands.add_parser("export", help="export a system as SSP")
+    export = commands.add_parser("export", help="export a system as SSP, or as one FMU")
     export.add_argument("name")
-    export.add_argument("--ssp", type=Path, required=True, help="archive to write (.ssp)")
+    target = export.add_mutually_exclusive_group(required=True)
+    target.add_argument("--ssp", type=Path, help="archive to write (.ssp)")
+    target.add_argument("--fmu", type=Path, help="one co-simulation FMU running the whole system (.fmu)")
+    export.add_argument("--output", action="append", default=[], metavar="PATTERN",
+                        help="with --fmu: outputs of the FMU, INSTANCE.VARIABLE with wildcards (default: plant.*)")
+    add_exchange_options(export)
     from system.campaign_cli import add_campaign_parser
     add_campaign_parser(commands)
     return parser
@@ -159,7 +205,7 @@ def parse_assignments(items, option="--set"):
 
 
 def cmd_run(args):
-    description = system.load_system(args.name)
+    description = with_exchange_options(system.load_system(args.name), args)
     overrides = experiment_overrides(args)
     if args.case is not None:
         variant = scenarios.variant(description.scenario, args.case)
@@ -226,7 +272,14 @@ def cmd_list(args):
 
 def cmd_export(args):
     from system.ssp_export import export_ssp
-    description = system.load_system(args.name)
+    description = with_exchange_options(system.load_system(args.name), args)
+    if args.fmu is not None:
+        from system.fmu_export import export_fmu
+        path = export_fmu(description, args.fmu, args.output)
+        print(f"wrote {path} ({len(description.elements)} components inside)")
+        return 0
+    if args.output:
+        raise UsageError("--output goes with --fmu")
     path = export_ssp(description, args.ssp)
     print(f"wrote {path} ({len(description.elements)} components)")
     return 0

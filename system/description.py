@@ -85,7 +85,14 @@ class SystemDescription:
     executionOrder : list of str or None
         Explicit Gauss-Seidel order (instance names); None derives it from the connections.
     loopBreaks : list of Connection
-        Connections whose end is evaluated with the previous communication point's value.
+        Connections whose end is evaluated with the previous communication point's value (a one-step
+        delay that breaks an algebraic loop by hand; unbroken loops are solved, `system.propagation`).
+    loopTolerance, loopIterations : float, int or None
+        Convergence of algebraic loops at each communication point: |r_i| <= tolerance (1 + |x_i|) on
+        every tear variable, within this many sweeps (None: 1e-12 and 50, `system.master`).
+    fmiVersion : int
+        Which build of the project's FMUs a relative `source` selects: 2 (NAME.fmu) or 3 (fmi3/NAME.fmu
+        where it exists beside NAME.fmu; FMUs without an FMI 3 build stay FMI 2).
     feedthrough : str
         "propagated" (default): at each communication point values follow the declared direct
         feedthrough, so a feedthrough block adds no delay. "sampled": outputs are read right after the
@@ -111,6 +118,9 @@ class SystemDescription:
     algorithm: str = "jacobi"
     executionOrder: list = None
     loopBreaks: list = field(default_factory=list)
+    loopTolerance: float = None
+    loopIterations: int = None
+    fmiVersion: int = 2
     feedthrough: str = "propagated"
     recorded: list = field(default_factory=list)
     baseDirectory: Path = field(default_factory=Path.cwd)
@@ -122,9 +132,15 @@ class SystemDescription:
         return next((c for c in self.elements if c.name == name), None)
 
     def fmu_path(self, component):
-        """Resolve a component's `source`: absolute, else relative to the description, else in `fmus/`."""
+        """Resolve a component's `source`: absolute, else relative to the description, else in `fmus/`.
+
+        With `fmiVersion` 3, `fmi3/NAME.fmu` beside each candidate `NAME.fmu` comes first.
+        """
         source = Path(component.source)
-        for candidate in (source, self.baseDirectory / source, FMU_FOLDER / source):
+        candidates = [source, self.baseDirectory / source, FMU_FOLDER / source]
+        if self.fmiVersion == 3:
+            candidates = [c.parent / "fmi3" / c.name for c in candidates] + candidates
+        for candidate in candidates:
             if candidate.is_file():
                 return candidate.resolve()
         return (self.baseDirectory / source).resolve()

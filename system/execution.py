@@ -169,6 +169,9 @@ def _summary(description, master, fault, wall, recorder):
         "real_time_factor": (end - master.t0) / wall if wall > 0 else None}
     if description.experimentSource:
         summary["from_fmus_default_experiment"] = description.experimentSource
+    loops = master.loops()
+    if loops:
+        summary["algebraic_loops"] = [block.summary() for block in loops]
     if fault is not None:
         summary["fault"] = {"instance": fault.instance, "call": fault.call, "time": fault.time,
                             "status": fault.status_name, "log": fault.log[-20:]}

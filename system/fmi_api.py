@@ -65,6 +65,14 @@ class Fmi2Calls:
                                       "string": "setString"}[kind])
         setter([variable.valueReference], [SETTER[kind](value)])
 
+    def get_value(self, variable):
+        """One variable's value, with the getter of its type (a str for a String)."""
+        kind = KIND[variable.type]
+        getter = getattr(self.slave, {"real": "getReal", "integer": "getInteger", "boolean": "getBoolean",
+                                      "string": "getString"}[kind])
+        value = getter([variable.valueReference])[0]
+        return value.decode() if isinstance(value, bytes) else value
+
     def raw(self, kind, variable_type):
         """The bare ctypes function fmi2Get/Set<type> and its arguments after the values: (function, extra)."""
         return self.functions[f"fmi2{kind}{variable_type}"], ()
@@ -112,6 +120,11 @@ class Fmi3Calls(Fmi2Calls):
             return
         typ = "Int64" if variable.type == "Enumeration" else variable.type   # FMI 3 enumerations are Int64
         getattr(self.slave, f"set{typ}")([variable.valueReference], [SETTER[kind](value)])
+
+    def get_value(self, variable):
+        typ = "Int64" if variable.type == "Enumeration" else variable.type
+        value = getattr(self.slave, f"get{typ}")([variable.valueReference])[0]
+        return value.decode() if isinstance(value, bytes) else value
 
     def raw(self, kind, variable_type):
         """fmi3Get/Set<type>(instance, vr, nvr, values, nValues): nValues = nvr for scalars."""

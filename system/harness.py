@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 from fmpy.fmi1 import FMICallException
 
+from system.fmi_api import calls_for
 from system.runtime import default_session
 
 STATUS = {0: "ok", 1: "warning", 2: "discard", 3: "error", 4: "fatal", 5: "pending"}
@@ -49,17 +50,18 @@ class FmuHarness:
         self._states = []
         self._fatal = False
         self.fmu, self._log = self.session.instantiate(Path(self.path), instance_name)
+        self.calls = calls_for(self.fmu, self.description)   # FMI 2 or FMI 3, system.fmi_api
         self.time = start_time
-        self._call("fmi2SetupExperiment", self.fmu.setupExperiment, startTime=start_time)
+        self._call(self.calls.name("SetupExperiment"), self.calls.setup, start_time, None)
         self.set(parameters or {})
-        self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
+        self._call(self.calls.name("EnterInitializationMode"), self.calls.enter_initialization)
         self.initialized = False
         if initialize:
             self.initialize()
 
     def initialize(self):
         """Leave initialization mode (fmi2ExitInitializationMode)."""
-        self._call("fmi2ExitInitializationMode", self.fmu.exitInitializationMode)
+        self._call(self.calls.name("ExitInitializationMode"), self.calls.exit_initialization)
         self.initialized = True
 
     # ------------------------------------------------------------------ plumbing
@@ -87,18 +89,13 @@ class FmuHarness:
         """Set variables by name (type taken from the model description)."""
         for name, value in values.items():
             var = self._variable(name)
-            setter = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger,
-                      "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}[var.type]
             if var.type == "String":   # fmpy's setString encodes str itself
                 value = value.decode() if isinstance(value, bytes) else value
-            self._call(f"fmi2Set{var.type}({name})", setter, [var.valueReference], [value])
+            self._call(self.calls.name(f"Set{var.type}({name})"), self.calls.set_value, var, value)
 
     def get(self, name):
         var = self._variable(name)
-        getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger,
-                  "Boolean": self.fmu.getBoolean, "String": self.fmu.getString}[var.type]
-        value = self._call(f"fmi2Get{var.type}({name})", getter, [var.valueReference])[0]
-        return value.decode() if isinstance(value, bytes) else value
+        return self._call(self.calls.name(f"Get{var.type}({name})"), self.calls.get_value, var)
 
     def outputs(self, names=None):
         """Current values of `names` (default: every output) as a dict."""
@@ -109,8 +106,8 @@ class FmuHarness:
     def step(self, step_size, inputs=None):
         """Set `inputs` (name -> value), do one step from the current time; return the new time."""
         self.set(inputs or {})
-        self._call(f"fmi2DoStep(t = {self.time:.9g} s)", self.fmu.doStep, currentCommunicationPoint=self.time,
-                   communicationStepSize=step_size)
+        self._call(self.calls.name(f"DoStep(t = {self.time:.9g} s)"), self.fmu.doStep,
+                   currentCommunicationPoint=self.time, communicationStepSize=step_size)
         self.time += step_size
         return self.time
 
@@ -124,7 +121,7 @@ class FmuHarness:
         for k in range(n_steps):
             t = start + k * step_size
             self.set({n: _input_value(u, k, t) for n, u in inputs.items()})
-            self._call(f"fmi2DoStep(t = {t:.9g} s)", self.fmu.doStep, currentCommunicationPoint=t,
+            self._call(self.calls.name(f"DoStep(t = {t:.9g} s)"), self.fmu.doStep, currentCommunicationPoint=t,
                        communicationStepSize=step_size)
             self.time = start + (k + 1) * step_size
             rows[k + 1] = (self.time, *[self.get(n) for n in names])

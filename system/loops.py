@@ -41,11 +41,12 @@ class LoopFailure(Exception):
                 f"{self.residual:.3g}")
 
 
-def choose_tears(nodes, edges, candidates):
+def choose_tears(nodes, edges, candidates, prefer=()):
     """A small set of `candidates` (variables) whose removal leaves `edges` acyclic on `nodes`.
 
-    Greedy: while a cycle remains, remove the candidate in the largest remaining strongly connected
-    component with the most in-component edges in times out; ties by name (deterministic).
+    Greedy: while a cycle remains, remove a candidate of the largest remaining strongly connected
+    component: one of `prefer` if the component has one, else any; the one with the most in-component
+    edges in times out; ties by name (deterministic).
     """
     from system.graph import strongly_connected
     removed = []
@@ -58,8 +59,9 @@ def choose_tears(nodes, edges, candidates):
         component = set(max(cyclic, key=len))
         choices = sorted(component & set(candidates))
         if not choices:
-            raise ValueError(f"no variable of {sorted(component)} can be torn (no connected input in the cycle)")
+            raise ValueError(f"no variable of the cycle through {', '.join(sorted(component))} can be torn (no connected Real output in it)")
         inside = _restricted(edges, component)
+        choices = [n for n in choices if n in prefer] or choices
         score = {n: len(inside.get(n, ())) * sum(n in targets for targets in inside.values()) for n in choices}
         best = min(choices, key=lambda n: (-score[n], n))
         removed.append(best)
@@ -70,36 +72,51 @@ def _restricted(edges, nodes):
     return {a: {b for b in targets if b in nodes} for a, targets in edges.items() if a in nodes}
 
 
-def solve(sweep, x0, tolerance, iterations):
+def solve(sweep, x0, tolerance, iterations, g0=None):
     """Solve x = sweep(x) from `x0`; returns (x, G(x), sweeps used). Raises `LoopFailure`.
 
-    `sweep` maps the torn inputs to their new values (numpy arrays); the returned G(x) is what the
-    last sweep computed, which is what the system's stores hold afterwards.
+    `sweep` maps the tear variables' values (a list of floats) to their new ones; the returned G(x) is
+    what the last sweep computed, which is what the system's stores hold afterwards. `g0` is G(x0)
+    when the caller has swept it already. The first two sweeps (the common case: a loop that is not
+    really one, or a good guess) run without numpy.
     """
-    x = np.asarray(x0, dtype=float)
-    g = np.asarray(sweep(x), dtype=float)
-    used = 1
-    if _converged(x, g, tolerance):
-        return x, g, used
-    x, g, used, best = _fixed_point(sweep, x, g, tolerance, max(1, int(iterations * FIXED_POINT_SHARE)), used)
+    x = [float(v) for v in x0]
+    g = sweep(x) if g0 is None else g0
+    if _close(x, g, tolerance):
+        return x, g, 1
+    g_next = sweep(g)   # the plain fixed-point step, Aitken's first
+    if _close(g, g_next, tolerance):
+        return g, g_next, 2
+    x, g, used, best = _fixed_point(sweep, np.array(x), np.array(g), tolerance,
+                                    max(2, int(iterations * FIXED_POINT_SHARE)), 2, ahead=np.array(g_next))
     if _converged(x, g, tolerance):
         return x, g, used
     return _newton(sweep, best, tolerance, iterations, used)
+
+
+def _close(x, g, tolerance):
+    return all(abs(b - a) <= tolerance * (1.0 + abs(a)) for a, b in zip(x, g))
 
 
 def _converged(x, g, tolerance):
     return bool(np.all(np.abs(g - x) <= tolerance * (1.0 + np.abs(x))))
 
 
-def _fixed_point(sweep, x, g, tolerance, limit, used):
-    """Aitken-relaxed fixed point until converged, diverging or `limit` sweeps; also returns the best x seen."""
+def _fixed_point(sweep, x, g, tolerance, limit, used, ahead=None):
+    """Aitken-relaxed fixed point until converged, diverging or `limit` sweeps; also returns the best x seen.
+
+    `ahead` is G at the first (unrelaxed) step x + r, when the caller has already swept it.
+    """
     r = g - x
     best = (float(np.max(np.abs(r))), x, g)
     omega = 1.0
     while used < limit:
         x_next = x + omega * r
-        g_next = np.asarray(sweep(x_next), dtype=float)
-        used += 1
+        if ahead is not None:
+            g_next, ahead = ahead, None
+        else:
+            g_next = np.asarray(sweep(x_next.tolist()), dtype=float)
+            used += 1
         r_next = g_next - x_next
         if _converged(x_next, g_next, tolerance):
             return x_next, g_next, used, best[1]
@@ -122,7 +139,7 @@ def _newton(sweep, x, tolerance, iterations, used):
     The difference step is 1e-7 (1 + |x_i|), so the Jacobian is good to about 1e-8 relative: a
     smallest singular value below 1e-7 of the largest (or of 1) means no unique solution.
     """
-    g = np.asarray(sweep(x), dtype=float)
+    g = np.asarray(sweep(x.tolist()), dtype=float)
     used += 1
     n = len(x)
     while used + n + 1 <= iterations:
@@ -132,14 +149,14 @@ def _newton(sweep, x, tolerance, iterations, used):
             delta = 1e-7 * (1.0 + abs(x[i]))
             shifted = x.copy()
             shifted[i] += delta
-            jacobian[:, i] = ((np.asarray(sweep(shifted), dtype=float) - shifted) - r) / delta
+            jacobian[:, i] = ((np.asarray(sweep(shifted.tolist()), dtype=float) - shifted) - r) / delta
         used += n
         singular_values = np.linalg.svd(jacobian, compute_uv=False)
         if not singular_values[-1] > 1e-7 * max(1.0, singular_values[0]):
             raise LoopFailure(float(np.max(np.abs(r))), used, "Newton: the loop's Jacobian is singular, so it has "
                               "no unique solution", list(x))
         x = x + np.linalg.solve(jacobian, -r)
-        g = np.asarray(sweep(x), dtype=float)
+        g = np.asarray(sweep(x.tolist()), dtype=float)
         used += 1
         if _converged(x, g, tolerance):
             return x, g, used

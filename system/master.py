@@ -46,12 +46,12 @@ class Master:
         self.h = description.baseStepSize
         self.k = 0
         self.state = "instantiated"
-        settings = (getattr(description, "loopTolerance", None) or LOOP_TOLERANCE,
-                    getattr(description, "loopIterations", None) or LOOP_ITERATIONS)
+        settings = (description.loopTolerance or LOOP_TOLERANCE, description.loopIterations or LOOP_ITERATIONS)
         self.propagation = propagation.plan(description, models, wiring, False, settings)
         self.init_order = propagation.plan(description, models, wiring, True, settings)
+        self.point = 0   # the communication point whose values are being made (for a loop's error)
         for block in self.loops():
-            block.clock = lambda: self.time(self.k)
+            block.clock = lambda: self.time(self.point)
         self.schedule = Schedule(self.instances, self.propagation, self.stepping_order())
         for inst in self.instances:
             inst.step_size = inst.stepMultiple * self.h
@@ -108,6 +108,7 @@ class Master:
         assert self.state in ("initialized", "stepping"), self.state
         self.state = "stepping"
         k = self.k
+        self.point = k + 1
         self._guarded(self._step_impl, k)
         self.k = k + 1
         t = self.t0 + self.k * self.h

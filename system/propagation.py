@@ -75,14 +75,33 @@ class LoopError(FmuFault):
 
 
 class LoopBlock:
-    """One algebraic loop of the plan: its members' sweep and its tear variables' slots."""
+    """One algebraic loop of the plan: its members' sweep and its tear variables.
 
-    def __init__(self, text, tears, members, slots, stores, settings):
-        self.text, self.tears, self.members = text, tears, members
-        self.torn = [(stores[store], slot) for store, slot in slots]
+    Each solve first reads the tear variables' instances (after a doStep their outputs follow the new
+    state with the inputs of the last point: a good guess, and the answer itself where an output does
+    not really depend on its inputs). After its first solve at a communication point the block probes
+    which of the loop's outputs do not move when their instance's inputs move, and tears there if it
+    can: a loop that is not really one then converges at the first sweep.
+    """
+
+    def __init__(self, text, layout, settings, initial=False):
+        self.text, self.layout, self.initial = text, layout, initial
         self.tolerance, self.iterations = settings
         self.clock = None   # () -> the communication point's time, for the error message
-        self.sweeps = 0     # total over the run (the benchmark reads it)
+        self.stats = {"solves": 0, "sweeps": 0, "most": 0}   # shared with the multi-rate copies (`phase`)
+        self.probed = initial   # initialization mode is solved once: nothing to gain there
+        self._use(layout.choose())
+
+    def _use(self, tears):
+        self.tears = tears
+        self.members, self.torn, self.owners = self.layout.arrange(tears)
+        self._steps = {}   # sets_attr -> [(instance, its batches)], made on first use
+
+    def _sweep_list(self, sets_attr):
+        steps = self._steps.get(sets_attr)
+        if steps is None:
+            steps = self._steps[sets_attr] = [(inst, getattr(inst, sets_attr)) for inst in self.members]
+        return steps
 
     def phase(self, active):
         """The block at a multi-rate phase: only the members communicating there sweep (None if none)."""
@@ -92,23 +111,108 @@ class LoopBlock:
         if not members:
             return None
         block = LoopBlock.__new__(LoopBlock)
-        block.__dict__.update(self.__dict__, members=members)
+        block.__dict__.update(self.__dict__, members=members, probed=True, _steps={})
         return block
 
     def solve(self, sets_attr):
+        torn, tolerance, steps = self.torn, self.tolerance, self._sweep_list(sets_attr)
+
         def sweep(x):
-            for (store, slot), value in zip(self.torn, x):
+            for (store, slot), value in zip(torn, x):
                 store[slot] = value
-            for inst in self.members:
-                set_inputs(inst, getattr(inst, sets_attr))
+            for inst, batches in steps:
+                set_inputs(inst, batches)
                 get_outputs(inst)
-            return np.array([store[slot] for store, slot in self.torn])
-        x0 = np.array([store[slot] for store, slot in self.torn])
+            return [store.item(slot) for store, slot in torn]
+        for inst in self.owners:
+            get_outputs(inst)
+        x0 = [store.item(slot) for store, slot in torn]
+        g0 = sweep(x0)
+        used = 1
+        for a, b in zip(x0, g0):
+            if abs(b - a) > tolerance * (1.0 + abs(a)):   # else done at the first sweep: the usual case
+                used = self._iterate(sweep, x0, g0)
+                break
+        stats = self.stats
+        stats["solves"] += 1
+        stats["sweeps"] += used
+        if used > stats["most"]:
+            stats["most"] = used
+        if not self.probed:
+            self._probe(sets_attr)
+
+    def _iterate(self, sweep, x0, g0):
         try:
-            _, _, used = loops.solve(sweep, x0, self.tolerance, self.iterations)
+            return loops.solve(sweep, x0, self.tolerance, self.iterations, g0)[2]
         except loops.LoopFailure as failure:
             raise LoopError(self, self.clock() if self.clock else float("nan"), failure) from None
-        self.sweeps += used
+
+    def _probe(self, sets_attr):
+        self.probed = True
+        better = self.layout.choose(prefer=self.layout.probe(sets_attr))
+        if better != self.tears:
+            _log.info("algebraic loop %s: tear variables %s instead of %s (their outputs did not move with "
+                      "their inputs)", self.text, ", ".join(better), ", ".join(self.tears))
+            self._use(better)
+
+    def summary(self):
+        """What the run's summary.json says of this loop."""
+        solves = self.stats["solves"]
+        return {"loop": self.text, "mode": "initialization" if self.initial else "communication points",
+                "tear_variables": list(self.tears), "solves": solves,
+                "sweeps_per_solve": self.stats["sweeps"] / solves if solves else None,
+                "most_sweeps": self.stats["most"]}
+
+
+class _Layout:
+    """A loop's possible tear variables, and its members' order and slots for a choice of them."""
+
+    def __init__(self, description, models, wiring, initial, loop, candidates):
+        self.description, self.models, self.wiring, self.initial = description, models, wiring, initial
+        self.names = [c.name for c in description.elements if c.name in loop["members"]]
+        self.variables = loop["variables"]
+        self.candidates = [v for v in loop["variables"] if v in candidates]
+        variable_edges = graph.variable_graph(description, models, initial)
+        members = set(self.variables)
+        self.inside = {a: {b for b in targets if b in members} for a, targets in variable_edges.items() if a in members}
+
+    def choose(self, prefer=()):
+        return loops.choose_tears(sorted(self.variables), self.inside, self.candidates, prefer)
+
+    def arrange(self, tears):
+        """(members in sweep order, tear slots (store, slot), the tears' instances) for these tear variables."""
+        edges = _instance_edges(self.description, self.models, self.initial, set(tears))
+        inside = set(self.names)
+        order = graph.instance_order(self.names, {a: b & inside for a, b in edges.items() if a in inside})
+        instances, stores = self.wiring.instances, self.wiring.stores
+        slots = [self.wiring.slots[tuple(t.split(".", 1))] for t in tears]
+        owners = list(dict.fromkeys(instances[t.split(".", 1)[0]] for t in tears))
+        return [instances[m] for m in order], [(stores[store], slot) for store, slot in slots], owners
+
+    def probe(self, sets_attr):
+        """The candidate outputs that do not move when every input of their instance moves (stores restored)."""
+        stores, slots = self.wiring.stores, self.wiring.slots
+        saved = {name: store.copy() for name, store in stores.items()}
+        still = set()
+        for name in self.names:
+            inst = self.wiring.instances[name]
+            batches = getattr(inst, sets_attr)
+            mine = [c for c in self.candidates if c.split(".", 1)[0] == name]
+            if not mine or not batches:
+                continue
+            for batch in batches:
+                store, index = batch[3], batch[4]
+                if store.dtype.kind == "f":
+                    store[index] += 1e-3 * (1.0 + np.abs(store[index]))
+            set_inputs(inst, batches)
+            get_outputs(inst)
+            still.update(c for c in mine if stores["real"][slots[tuple(c.split(".", 1))][1]]
+                         == saved["real"][slots[tuple(c.split(".", 1))][1]])
+            for key, store in stores.items():
+                np.copyto(store, saved[key])
+            set_inputs(inst, batches)
+            get_outputs(inst)
+        return still
 
 
 def plan(description, models, wiring, initial, settings):
@@ -120,7 +224,8 @@ def plan(description, models, wiring, initial, settings):
     names = [c.name for c in description.elements]
     if not initial and description.feedthrough == "sampled":
         return [instances[n] for n in names]
-    found = graph.loops_with_tears(description, models, initial, candidates=_tearable(wiring))
+    candidates = _tearable(wiring)
+    found = graph.loops_with_tears(description, models, initial, candidates=candidates)
     torn = {t for loop in found for t in loop["tears"]}
     edges = _instance_edges(description, models, initial, torn)
     merged = {m: i for i, loop in enumerate(found) for m in loop["members"]}
@@ -131,14 +236,25 @@ def plan(description, models, wiring, initial, settings):
             items.append(instances[name])
             continue
         loop = found[int(name[5:])]
-        members = graph.instance_order([n for n in names if n in loop["members"]],
-                                       {a: b & loop["members"] for a, b in edges.items() if a in loop["members"]})
-        slots = [wiring.slots[tuple(t.split(".", 1))] for t in loop["tears"]]
-        items.append(LoopBlock(loop["text"], loop["tears"], [instances[m] for m in members], slots,
-                               wiring.stores, settings))
-        _log.info("algebraic loop %s%s: solved at every communication point, tear variables %s",
-                  "in initialization mode " if initial else "", loop["text"], ", ".join(loop["tears"]))
+        layout = _Layout(description, models, wiring, initial, loop, candidates)
+        items.append(LoopBlock(loop["text"], layout, settings, initial))
+        _log.warning("algebraic loop %s%s: solved at every communication point (tear variables %s)%s",
+                     "in initialization mode " if initial else "", loop["text"], ", ".join(items[-1].tears),
+                     _assumed(loop, models))
     return items
+
+
+def _assumed(loop, models):
+    """A note on members whose dependencies are assumed (none declared): the loop may not be real."""
+    silent = sorted(m for m in loop["members"] if _declares_nothing(models[m]))
+    if not silent:
+        return ""
+    return (f"; {', '.join(silent)} declare{'s' if len(silent) == 1 else ''} no output dependencies, so every output "
+            f"is taken to depend on every input (FMI 2.0.4, 2.2.8)")
+
+
+def _declares_nothing(md):
+    return any(u.dependencies is None for u in md.outputs)
 
 
 def _tearable(wiring):

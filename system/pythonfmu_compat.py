@@ -22,9 +22,14 @@ _warned = set()
 _guarded_libraries = set()
 
 
-def is_unfixed(directory):
-    """True for an extracted FMU that runs on pythonfmu's binary (its entry files, none of ours)."""
+def is_unfixed(directory, md=None):
+    """True for an extracted FMI 2 FMU that runs on pythonfmu's binary (its entry files, none of ours).
+
+    pythonfmu3's FMI 3 FMUs have the entry files too, but not these defects (measured): they are left alone.
+    """
     resources = Path(directory) / "resources"
+    if md is not None and str(md.fmiVersion).startswith("3"):
+        return False
     return (resources / "slavemodule.txt").is_file() and not (resources / "fmu.json").is_file()
 
 

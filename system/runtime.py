@@ -142,7 +142,7 @@ class Session:
             guid=md.guid, unzipDirectory=unpacked.directory,
             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance)
         slave.instanceName = instance
-        slave.unfixed = pythonfmu_compat.is_unfixed(unpacked.directory)
+        slave.unfixed = pythonfmu_compat.is_unfixed(unpacked.directory, md)
         if slave.unfixed:
             pythonfmu_compat.prepare(slave, unpacked.directory, str(unpacked.path))
         log = InstanceLog(instance)

@@ -185,6 +185,16 @@ def _parameter_value(path, instance, name, parameter):
                            f"(ssv:Real, Integer, Boolean or String), got {kinds or 'none'}")
 
 
+def _annotated_number(path, master, key, kind):
+    text = master.get(key)
+    if text is None:
+        return None
+    try:
+        return kind(text)
+    except ValueError:
+        raise DescriptionError(f"{path}: dasys:Master {key}={text!r} is not {'an integer' if kind is int else 'a number'}") from None
+
+
 def _read_our_annotation(path, system, description):
     """Algorithm, order, loop breaks, record patterns and scenario, if this file was written by us."""
     for annotation in system.iterfind("ssd:Annotations/ssc:Annotation", NS):
@@ -197,6 +207,8 @@ def _read_our_annotation(path, system, description):
             description.scenario = master.get("scenario", description.scenario)
             if master.get("order"):
                 description.executionOrder = master.get("order").split()
+            description.loopTolerance = _annotated_number(path, master, "loopTolerance", float)
+            description.loopIterations = _annotated_number(path, master, "loopIterations", int)
         description.loopBreaks = [Connection.parse(e.get("connection") or "")
                                   for e in annotation.iterfind("dasys:BreakLoop", NS)]
         description.recorded = [e.get("pattern") for e in annotation.iterfind("dasys:Record", NS)]

@@ -114,6 +114,10 @@ def _write_our_annotation(system, description):
         master["scenario"] = description.scenario
     if description.executionOrder:
         master["order"] = " ".join(description.executionOrder)
+    if description.loopTolerance is not None:
+        master["loopTolerance"] = repr(float(description.loopTolerance))
+    if description.loopIterations is not None:
+        master["loopIterations"] = str(int(description.loopIterations))
     ET.SubElement(annotation, q("dasys:Master"), master)
     for c in description.loopBreaks:
         ET.SubElement(annotation, q("dasys:BreakLoop"), {"connection": str(c)})

@@ -14,13 +14,16 @@ Format (top-level keys must come before the first table, as TOML requires)::
     algorithm = "jacobi"               # or "gauss-seidel"
     order = ["integrator", "gain"]     # optional explicit Gauss-Seidel order
     feedthrough = "propagated"         # or "sampled": exchange after the steps, like libcosim
+    loop_tolerance = 1e-12             # algebraic loops: convergence at each communication point ...
+    loop_iterations = 50               # ... within this many sweeps of the loop
 
     [instances.integrator]
     fmu = "Integrator.fmu"             # relative to this file, else to fmus/
     step_multiple = 1                  # communicates every step_multiple * step
     parameters = { x0 = 1.0 }
 
-`scenario = "NAME"` selects `system/scenarios/NAME.py` (metrics, figures, `--case`
+`fmi = 3` runs the system on the FMI 3.0 builds of the project's FMUs (`fmi3/NAME.fmu`
+beside `NAME.fmu`, where one exists). `scenario = "NAME"` selects `system/scenarios/NAME.py` (metrics, figures, `--case`
 variants); without it a run writes generic plots. A missing `[experiment]` table,
 or a missing key in it, is taken from the FMUs' DefaultExperiment
 (`system.experiment`). Parameter names hold dots; a dotted TOML key written
@@ -39,9 +42,10 @@ except ModuleNotFoundError:  # Python 3.10: the same parser, as the `tomli` pack
 from system.description import Component, Connection, DefaultExperiment, SystemDescription
 from system.errors import DescriptionError
 
-TOP_KEYS = {"name", "description", "connections", "break_loops", "record", "scenario",
+TOP_KEYS = {"name", "description", "connections", "break_loops", "record", "scenario", "fmi",
             "experiment", "instances"}
-EXPERIMENT_KEYS = {"start_time", "stop_time", "step", "algorithm", "order", "feedthrough"}
+EXPERIMENT_KEYS = {"start_time", "stop_time", "step", "algorithm", "order", "feedthrough", "loop_tolerance",
+                   "loop_iterations"}
 INSTANCE_KEYS = {"fmu", "step_multiple", "parameters"}
 
 
@@ -67,6 +71,9 @@ def read_toml(path):
         executionOrder=_texts(path, experiment, "order", None, "[experiment] "),
         loopBreaks=_connections(path, data, "break_loops"),
         feedthrough=_text(path, experiment, "feedthrough", "propagated", "[experiment] "),
+        loopTolerance=_number(path, experiment, "loop_tolerance", float),
+        loopIterations=_number(path, experiment, "loop_iterations", int),
+        fmiVersion=_number(path, data, "fmi", int, 2, where=""),
         recorded=_texts(path, data, "record", []),
         baseDirectory=path.resolve().parent,
         scenario=_text(path, data, "scenario", None))
@@ -112,6 +119,17 @@ def _time(path, experiment, key):
     if not math.isfinite(value):
         raise DescriptionError(f"{path}: [experiment] {key} must be a finite number, got {value!r}")
     return float(value)
+
+
+def _number(path, table, key, kind, default=None, where="[experiment] "):
+    """A number of `kind` (int or float), or `default` when the key is absent; range checks in system.checks."""
+    if key not in table:
+        return default
+    value = table[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or (kind is int and value != int(value)):
+        raise DescriptionError(f"{path}: {where}{key} must be {'an integer' if kind is int else 'a number'}, "
+                               f"got {value!r}")
+    return kind(value)
 
 
 def _component(path, name, table):

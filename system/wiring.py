@@ -109,7 +109,8 @@ def _variables(md):
 def _recorded_names(description, models):
     """Qualified names to record: the patterns expanded, else every output of every instance."""
     from system.description import match_recorded
-    names = [f"{c.name}.{v.name}" for c in description.elements for v in models[c.name].modelVariables]
+    names = [f"{c.name}.{v.name}" for c in description.elements for v in models[c.name].modelVariables
+             if v.causality != "independent"]   # FMI 3's `time` is the results' first column already
     if description.recorded:
         return match_recorded(description.recorded, names)[0]
     outputs = [f"{c.name}.{v.name}" for c in description.elements

@@ -10,8 +10,6 @@ copies) when the `components` already imported differs.
 import hashlib
 from pathlib import Path
 
-import components
-
 
 def source_digest(package_dir):
     """SHA-256 of every .py file under `package_dir` (relative path and bytes, sorted)."""
@@ -25,40 +23,48 @@ def source_digest(package_dir):
     return digest.hexdigest()
 
 
-_LOADED = {}   # digest of the imported `components`, computed once: it is the code this process runs
+_LOADED = {}   # package folder -> digest of the imported package, computed once: the code this process runs
 
 
-def require_bundle(expected, fmu_name):
-    """Raise ImportError unless the imported `components` has the sources `fmu_name` was built from.
+class MixedBuilds(ImportError):
+    """The process already imported another build of a package this FMU bundles."""
 
-    pythonfmu runs the entry script at every instantiation; the imported package's digest is computed
-    at the first one only, since that is the code the process keeps running even if the files change.
+
+def require_bundle(expected, fmu_name, package="components"):
+    """Raise `MixedBuilds` unless the imported `package` has the sources `fmu_name` was built from.
+
+    The imported package's digest is computed at the first check only, since that is the code the
+    process keeps running even if the files change. A package not imported yet is imported here (from
+    sys.path, where the caller put the FMU's resources first).
     """
-    loaded_dir = Path(components.__file__).parent
+    import importlib
+    module = importlib.import_module(package)
+    loaded_dir = Path(module.__file__).parent
     if loaded_dir not in _LOADED:
         _LOADED[loaded_dir] = source_digest(loaded_dir)
     found = _LOADED[loaded_dir]
     if found != expected:
-        raise ImportError(
-            f"FMU {fmu_name} was built from components {expected[:12]}, but this process already imported "
-            f"components {found[:12]} from {loaded_dir}: FMUs from different builds cannot share one Python "
+        raise MixedBuilds(
+            f"FMU {fmu_name} was built from {package} {expected[:12]}, but this process already imported "
+            f"{package} {found[:12]} from {loaded_dir}: FMUs from different builds cannot share one Python "
             f"process. Rebuild them all from one source tree (python build.py).")
 
 
-def adopt(bundle_dir):
-    """Let the imported `components` also find modules in this FMU's copy, `bundle_dir`.
+def adopt(bundle_dir, package="components"):
+    """Let the imported `package` also find modules in this FMU's copy, `bundle_dir`, if its own is gone.
 
-    The first FMU loaded into a process provides `components`; a host may delete its extraction folder
+    The first FMU loaded into a process provides `package`; a host may delete its extraction folder
     afterwards (fmpy.simulate_fmu does), and a module not imported yet (another FMU's model) could then no
-    longer be found. Each imported package of `components` therefore searches every FMU's copy too: after
-    `require_bundle`, they are the same code.
+    longer be found. Each imported package whose folders all vanished therefore searches this FMU's copy
+    too: after `require_bundle`, they are the same code. (Only then: 200 runs would otherwise add 200 folders.)
     """
+    import os
     import sys
     root = Path(bundle_dir)
     for name, module in list(sys.modules.items()):
         path = getattr(module, "__path__", None)
-        if name.split(".")[0] != "components" or path is None:
+        if name.split(".")[0] != package or path is None or any(os.path.isdir(p) for p in path):
             continue
         folder = root.joinpath(*name.split(".")[1:])
-        if folder.is_dir() and str(folder) not in path:
+        if folder.is_dir():
             path.append(str(folder))

@@ -108,16 +108,26 @@ def _add_build_environment(resources):
 
 
 def _load_class(manifest, resources):
-    """Import the slave class after checking that the process's `components` is the code it was built from."""
+    """Import the slave class after checking that each bundled package imported is the code it was built from.
+
+    `components` is always bundled; a system exported as one FMU also bundles `system` (manifest "packages").
+    """
     from components.fmu import bundle
-    bundle.require_bundle(manifest["digest"], manifest["name"])
-    bundle.adopt(resources / "components")
+    packages = dict(manifest.get("packages", {}), components=manifest["digest"])
     module_name, class_name = manifest["class"].split(":")
+    sys.path.insert(0, str(resources))   # for a bundled top-level package not imported yet (`system`)
     try:
+        for package, digest in sorted(packages.items()):
+            bundle.require_bundle(digest, manifest["name"], package)
+            bundle.adopt(resources / package, package)
         module = importlib.import_module(module_name)
     except ImportError as exc:
+        if isinstance(exc, bundle.MixedBuilds):
+            raise
         raise LoadError(f"importing {module_name} failed ({exc}); the Python of this process needs the "
                         f"project's dependencies (pip install numpy scipy pin shapely pythonfmu)") from exc
+    finally:
+        sys.path.remove(str(resources))
     return getattr(module, class_name)
 
 
@@ -133,11 +143,22 @@ class Instance:
         self._new_slave()
 
     def _new_slave(self):
+        self.free()
         self.slave = self.slave_class(instance_name=self.name, resources=self.resources, visible=self.visible)
         self.state, self.time, self.last_successful_time, self.terminated = INSTANTIATED, 0.0, 0.0, False
 
     def _call(self, operation):
         return CALLS[operation][self.version - 2]
+
+    def free(self):
+        """Called at FreeInstance (and Reset): a slave holding other resources (`free()`) lets them go."""
+        release = getattr(getattr(self, "slave", None), "free", None)
+        if callable(release):
+            try:
+                release()
+            except BaseException as exc:  # noqa: B902 - nothing may cross into the binary
+                self._log(WARNING, f"releasing the instance's resources failed: {exc}")
+        return self._status(OK) if hasattr(self, "slave") else OK
 
     # ------------------------------------------------------------------ log
     def take_messages(self):
@@ -176,6 +197,11 @@ class Instance:
         """Map an exception to a status (module docstring), log it, move the state machine."""
         from components import errors
         function = self._call(operation) if operation in CALLS else operation
+        declared = getattr(exc, "fmi_status", None)   # an exception that says its own status (system.fmu_system)
+        if declared in (DISCARD, ERROR) and not (declared == DISCARD and operation != "step"):
+            self._log(ERROR, f"{function}: {exc}")
+            self.state = ERROR_STATES[declared]
+            return declared
         if isinstance(exc, KeyboardInterrupt):
             self._log(ERROR, f"{function} interrupted (KeyboardInterrupt): the instance's state is undefined")
             _thread.interrupt_main()   # the host's main thread sees the Ctrl-C it asked for

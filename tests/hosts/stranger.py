@@ -8,6 +8,7 @@ Run as a subprocess by tests/hosts/test_fmpy_host.py, so that a crash fails one 
     python stranger.py reset FMU SPEC             # fmi2Reset, then a second run
     python stranger.py bad FMU SPEC               # a refused parameter, terminate, free, a new instance
     python stranger.py state FMU SPEC             # FMU state saved, restored, serialized into another instance
+    python stranger.py series FMU STOP STEP       # one simulate_fmu: every output's values, as lists
 
 SPEC is JSON: {"parameter": name, "values": [...], "start": {name: value}, "input": name, "stop": t}.
 Each command prints one JSON line: result digests (sha256 of the result array's bytes), statuses,
@@ -209,6 +210,9 @@ def main(argv):
     command, path = argv[1], argv[2]
     if command == "repeat":
         report = repeat(path, int(argv[3]), json.loads(argv[4]))
+    elif command == "series":
+        result = simulate_fmu(path, stop_time=float(argv[3]), output_interval=float(argv[4]), step_size=float(argv[4]))
+        report = {name: result[name].tolist() for name in result.dtype.names}
     elif command == "once":
         report = {"digest": simulate(path, json.loads(argv[3]), int(argv[4]))}
     else:

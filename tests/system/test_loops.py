@@ -22,8 +22,8 @@ def test_an_acyclic_graph_needs_no_tear():
 
 
 def linear(a, c, b):
-    """Torn input u1 = y2 = c y1 with y1 = a u1 + b: G(u1) = c (a u1 + b); solution u1 = c b / (1 - a c)."""
-    return lambda x: c * (a * x + b)
+    """A sweep (tear values as a list -> their new values). Torn input u1 = y2 = c y1 with y1 = a u1 + b: G(u1) = c (a u1 + b); solution u1 = c b / (1 - a c)."""
+    return lambda x: c * (a * np.asarray(x) + b)
 
 
 @pytest.mark.parametrize("a, c", [(0.5, 1.0), (1.0, 0.5), (-3.0, 1.0), (1.0, -3.0), (2.0, 1.5)])
@@ -49,7 +49,7 @@ def test_newton_takes_over_where_aitken_diverges():
     """Two tear variables with eigenvalues -3 and 2.5: scalar relaxation cannot contract both."""
     matrix, offset = np.diag([-3.0, 2.5]), np.array([1.0, -2.0])
     exact = np.linalg.solve(np.eye(2) - matrix, offset)
-    x, g, used = solve(lambda x: matrix @ x + offset, [0.0, 0.0], 1e-13, 60)
+    x, g, used = solve(lambda x: matrix @ np.asarray(x) + offset, [0.0, 0.0], 1e-13, 60)
     np.testing.assert_allclose(x, exact, rtol=0, atol=1e-12)
 
 
@@ -61,5 +61,5 @@ def test_a_loop_without_solution_fails_with_its_residual():
 
 
 def test_a_nonlinear_loop():
-    x, g, used = solve(lambda x: np.cos(x), [0.0], 1e-14, 50)   # the Dottie number
+    x, g, used = solve(lambda x: np.cos(np.asarray(x)), [0.0], 1e-14, 50)   # the Dottie number
     assert abs(x[0] - 0.7390851332151607) < 1e-13

@@ -53,8 +53,6 @@ CASES = {
                       ["'integrator.x -> integrator2.u'", "unit mismatch, 'm' -> 'm/s'"]),
     "unknown parameter": ([], "{ kk = 1.0 }", "", ["parameter gain.kk", "no variable 'kk'"]),
     "non-settable parameter": ([], "{ y = 1.0 }", "", ["parameter gain.y is not settable", "causality output"]),
-    "algebraic loop": (["gain.y -> gain2.u", "gain2.y -> gain.u"], "{}", "",
-                       ["algebraic loop", "gain, gain2", "gain.u -> gain.y -> gain2.u -> gain2.y -> gain.u"]),
     "record pattern": ([], "{}", 'record = ["plant.*"]', ["pattern 'plant.*' matches no variable"]),
     "bad loop break": ([], "{}", 'break_loops = ["gain.y -> gain2.u"]', ["'gain.y -> gain2.u' is not a connection"]),
 }

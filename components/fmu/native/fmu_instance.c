@@ -44,6 +44,7 @@ int fmu_start(fmu_instance *self, const char *name, int fmi_version, const char 
 void fmu_release(fmu_instance *self) {
     int gil;
     if (self->bridge.host && bridge_enter(&gil)) {   /* else the interpreter is gone: its objects went with it */
+        bridge_call(&self->bridge, NULL, "free", NULL);   /* a slave holding other resources lets them go */
         bridge_release(self->strings);
         bridge_release(self->serialized);
         bridge_free(&self->bridge);
