@@ -55,3 +55,22 @@ def test_fmi3_build_declares_the_same_dependencies(both, name):
     old, new = (read_model_description(str(path)) for path in both(name))
     assert structure(new) == structure(old)
     assert structure(old)["outputs"], "every Python FMU has outputs"
+
+
+def test_the_harness_drives_an_fmi3_build_like_the_fmi2_one(both):
+    """system.harness.FmuHarness loads FMI 3 FMUs too: the same run, state save and restore, typed values."""
+    from system.harness import FmuHarness
+    runs = []
+    for path in both("DualArmPlant"):
+        with FmuHarness(path, parameters={"grasped0": False, "integrator.method": "DOP853"}) as plant:
+            rows = plant.run(0.1, 0.01, inputs={"arm1.tau1": 0.5, "grasp": False}, outputs=["arm1.q1", "momentum.L"])
+            saved = plant.get_state()
+            plant.step(0.01)
+            ahead = plant.get("arm1.q1")
+            plant.set_state(saved)
+            plant.step(0.01)
+            assert plant.get("arm1.q1") == ahead and not plant.get("grasped")
+            assert plant.get("integrator.method") == "DOP853"
+            runs.append(rows)
+    for column in ("arm1.q1", "momentum.L"):
+        assert runs[0][column].tolist() == runs[1][column].tolist()
