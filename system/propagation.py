@@ -115,23 +115,19 @@ class LoopBlock:
         return block
 
     def solve(self, sets_attr):
-        torn, tolerance, steps = self.torn, self.tolerance, self._sweep_list(sets_attr)
-
-        def sweep(x):
-            for (store, slot), value in zip(torn, x):
-                store[slot] = value
-            for inst, batches in steps:
-                set_inputs(inst, batches)
-                get_outputs(inst)
-            return [store.item(slot) for store, slot in torn]
+        torn, steps = self.torn, self._sweep_list(sets_attr)
         for inst in self.owners:
             get_outputs(inst)
         x0 = [store.item(slot) for store, slot in torn]
-        g0 = sweep(x0)
+        for inst, batches in steps:   # the first sweep, from the stores as read: x0 is already in place
+            set_inputs(inst, batches)
+            get_outputs(inst)
+        g0 = [store.item(slot) for store, slot in torn]
         used = 1
+        tolerance = self.tolerance
         for a, b in zip(x0, g0):
             if abs(b - a) > tolerance * (1.0 + abs(a)):   # else done at the first sweep: the usual case
-                used = self._iterate(sweep, x0, g0)
+                used = self._iterate(self._sweeper(steps), x0, g0)
                 break
         stats = self.stats
         stats["solves"] += 1
@@ -140,6 +136,18 @@ class LoopBlock:
             stats["most"] = used
         if not self.probed:
             self._probe(sets_attr)
+
+    def _sweeper(self, steps):
+        torn = self.torn
+
+        def sweep(x):
+            for (store, slot), value in zip(torn, x):
+                store[slot] = value
+            for inst, batches in steps:
+                set_inputs(inst, batches)
+                get_outputs(inst)
+            return [store.item(slot) for store, slot in torn]
+        return sweep
 
     def _iterate(self, sweep, x0, g0):
         try:
