@@ -95,6 +95,20 @@ def instantiate(resources, instance_name, guid, fmi_version, visible, logging_on
         return None, ((FATAL, b"logStatusFatal", text.encode("utf-8", "replace")),)
 
 
+def _import_installed(name):
+    """Import the process's own `name`, if it has one, before the FMU's resources go first on sys.path.
+
+    pythonfmu's builder bundles its package in every FMU's resources. Imported from there, that copy
+    would become the process's `pythonfmu` for good: its folder is deleted when the host cleans up, and
+    the host's own `FmuBuilder` would then build FMUs without binaries (it copies them from its folder).
+    Without an installed pythonfmu, the bundled copy is imported below, as intended.
+    """
+    try:
+        importlib.import_module(name)
+    except ImportError:
+        pass
+
+
 class LoadError(Exception):
     """The FMU's resources cannot be loaded into this process (the message says why)."""
 
@@ -115,6 +129,7 @@ def _load_class(manifest, resources):
     from components.fmu import bundle
     packages = dict(manifest.get("packages", {}), components=manifest["digest"])
     module_name, class_name = manifest["class"].split(":")
+    _import_installed("pythonfmu")
     sys.path.insert(0, str(resources))   # for a bundled top-level package not imported yet (`system`)
     try:
         for package, digest in sorted(packages.items()):

@@ -150,3 +150,27 @@ def test_fmu_state_restored_and_deserialized_continues_bit_for_bit(fmu_path, spe
     report = stranger("state", fmu_path(name, version), json.dumps(spec(name)))
     assert report["again"] == report["ahead"] and report["elsewhere"] == report["ahead"]
     assert report["bytes"] > 0
+
+
+HOST_BUILDS_AFTER = """
+import sys, importlib.util, fmpy
+installed = importlib.util.find_spec("pythonfmu").origin   # the host's own, before any FMU ran
+fmpy.simulate_fmu(sys.argv[1], stop_time=0.05)
+import pythonfmu
+from pythonfmu.builder import FmuBuilder
+print(pythonfmu.__file__ == installed, FmuBuilder.has_binary())
+"""
+
+
+@pytest.mark.parametrize("version", [2, 3], ids=["fmi2", "fmi3"])
+def test_the_hosts_own_pythonfmu_stays_its_own(fmu_path, version):
+    """After one of our FMUs ran in a process, `import pythonfmu` there is still the installed package.
+
+    Our FMUs carry pythonfmu's Python files in resources/ (its builder puts them there). Had the FMU's copy
+    been imported first, it would have stayed the process's `pythonfmu`, in a folder fmpy deletes, and the
+    host's next FmuBuilder.build_FMU would have made FMUs without a binary (seen in CI: 52 failures).
+    """
+    done = subprocess.run([sys.executable, "-c", HOST_BUILDS_AFTER, str(fmu_path("ObjectTrajectory", version))],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["True", "True"], done.stdout + done.stderr
