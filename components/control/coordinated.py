@@ -45,8 +45,9 @@ _read_object, _read_desired = itemgetter(*(f"object.{c}" for c in _TWIST)), item
 class LawTerms(NamedTuple):
     """What the law needs from the measured state: eqs. (9)-(17) evaluated once per state.
 
-    A_c : (2N, 3), B_c : (2N,) of eq. (17), or None when singular; J : (6, 2N) of eq. (12);
-    P_N : (6, 6) of eq. (14); cond_Je, cond_grasp : condition numbers of J_e and J_ce.
+    A_c : (n, m), B_c : (n,) of eq. (17), or None when singular; J : (2m, n) of eq. (12);
+    P_N : (2m, 2m) of eq. (14); cond_Je, cond_grasp : condition numbers of J_e and J_ce. n joints
+    (2N planar, 14 in 3D), m object coordinates (3 planar, 6 in 3D): the 3D law uses it too.
     """
     A_c: np.ndarray | None
     B_c: np.ndarray | None

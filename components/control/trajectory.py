@@ -61,7 +61,13 @@ class CosineTrajectory:
 
 
 class ObjectTrajectoryModel:
-    """Block of the desired object motion; its only state is the current time."""
+    """Block of the desired object motion; its only state is the current time.
+
+    `TRAJECTORY` reads the motion from the parameters (`from_signals`) and gives its arrays at a time
+    (`at`); `OUTPUTS` names their concatenated values. The 3D block sets both (`control3d.trajectory`).
+    """
+    TRAJECTORY = CosineTrajectory
+    OUTPUTS = OUTPUTS
 
     def __init__(self, trajectory, start_time=0.0):
         self.trajectory = trajectory
@@ -69,11 +75,10 @@ class ObjectTrajectoryModel:
 
     @classmethod
     def from_parameters(cls, signals):
-        return cls(CosineTrajectory.from_signals(signals), signals.get(START_TIME, 0.0))
+        return cls(cls.TRAJECTORY.from_signals(signals), signals.get(START_TIME, 0.0))
 
     def outputs(self, signals=None):
-        values = np.concatenate(self.trajectory.at(self.t))
-        return dict(zip(OUTPUTS, map(float, values)))
+        return dict(zip(self.OUTPUTS, np.concatenate(self.trajectory.at(self.t)).tolist()))
 
     def step(self, signals, t, dt):
         self.t = t + dt

@@ -27,6 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 from components.control import zhao
+from components.control.coordinated import LawTerms
 from components.control3d import zhao3d
 from components.control3d.nominal import NominalModel3D
 from components.control3d.parameters import Coordinated3DParameters
@@ -46,30 +47,11 @@ _BODY = {body: itemgetter(*(f"{body}.{c}" for c in POSE_3D + TWIST_3D)) for body
 
 
 @dataclass(frozen=True)
-class LawTerms3D:
-    """What the law needs from the measured state: eqs. (9)-(17) evaluated once per state.
-
-    A_c : (n, 6), B_c : (n,) of eq. (17), or None when singular; J : (12, n) of eq. (12);
-    P_N : (12, 12) of eq. (14); cond_Je, cond_grasp : condition numbers of J_e and J_ce.
-    """
-    A_c: np.ndarray | None
-    B_c: np.ndarray | None
-    J: np.ndarray
-    P_N: np.ndarray
-    cond_Je: float
-    cond_grasp: float
-
-    @property
-    def singular(self):
-        return self.A_c is None
-
-
-@dataclass(frozen=True)
 class Sample:
     """What one set of inputs gives, whatever the integral state z: the law's terms, the commanded object
     acceleration (6,), the position torque tau_p (n,) of eq. (19) and the internal part P_N F (12,) of the measured
     wrenches F (12,)."""
-    law: LawTerms3D
+    law: LawTerms
     acceleration: np.ndarray
     tau_p: np.ndarray
     F_I: np.ndarray
@@ -104,7 +86,7 @@ def body_state(signals, body):
 
 
 def law_terms(terms, held, target, cond_grasp, condition_max):
-    """Compose eqs. (9)-(17) from one state's `nominal.RigidBodyTerms3D` and the held object; `LawTerms3D`.
+    """Compose eqs. (9)-(17) from one state's `nominal.RigidBodyTerms3D` and the held object; `LawTerms`.
 
     target : the controller's `spatial.model.Target` (object mass and inertia); r_i are the weld points
     (the tool points, where the plant's wrenches act) minus the object's centroid.
@@ -120,14 +102,14 @@ def law_terms(terms, held, target, cond_grasp, condition_max):
     reduced = zhao3d.reduced_dynamics(terms.H, terms.n, terms.J_h)
     J_ce_T_pinv, P_N = zhao3d.force_decomposition(J_ce)
     if max(cond_Je, cond_grasp) > condition_max:
-        return LawTerms3D(None, None, reduced.J, P_N, cond_Je, cond_grasp)
+        return LawTerms(None, None, reduced.J, P_N, cond_Je, cond_grasp)
     J_c_dot = zhao3d.hand_to_object_map_rate(r, omega, terms.J_h @ terms.v_r)
     drift = terms.P_r_dot_v + shift @ obj.C_c
     J_e_dot_qd = zhao3d.generalized_jacobian_rate(G, P_c, drift, terms.J_h, terms.J_h_dot_v, J_c, J_c_dot)
     b_chain = zhao3d.grasp_matrix_rate(r, omega) - J_e_dot_qd
     A_c, B_c = zhao.combined_dynamics(reduced, J_e_inv, J_ce, J_ce_T_pinv, zhao.ObjectDynamics(obj.M_c, obj.C_c),
                                       b_chain)
-    return LawTerms3D(A_c, B_c, reduced.J, P_N, cond_Je, cond_grasp)
+    return LawTerms(A_c, B_c, reduced.J, P_N, cond_Je, cond_grasp)
 
 
 def grasp_condition(target):
@@ -175,11 +157,11 @@ class CoordinatedControl3D:
         return HeldObject(p_c, rotation(quat), np.concatenate((v_c, omega)))
 
     def law(self, signals):
-        """`LawTerms3D` at the measured state, evaluated once per distinct state."""
+        """`LawTerms` at the measured state, evaluated once per distinct state."""
         return self._law_and_object(signals)[0]
 
     def _law_and_object(self, signals):
-        """(`LawTerms3D`, `HeldObject`) at the measured state, evaluated once per distinct state."""
+        """(`LawTerms`, `HeldObject`) at the measured state, evaluated once per distinct state."""
         key = _read_state(signals)
         if self._cached[0] != key:
             held = self.held_object(signals)

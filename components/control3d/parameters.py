@@ -8,11 +8,8 @@ set it; `mass_scale.*` scale the URDF's masses in the controller's model only.
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
-from components.control.parameters import Gains
-from components.dynamics.parameters import finite_parameter, positive_parameter
-from components.errors import ConfigurationError
+from components.control.parameters import Gains, InternalForceStart, law_settings, wrench_parameters
+from components.dynamics.parameters import positive_parameter
 from components.interfaces import ARMS, MAX_JOINTS_3D, WRENCH_3D
 from components.spatial.model import Target
 from components.spatial.parameters import PACKAGE_ROOT, target
@@ -20,7 +17,7 @@ from components.spatial.urdf import resolve_urdf
 
 
 @dataclass(frozen=True)
-class Coordinated3DParameters:
+class Coordinated3DParameters(InternalForceStart):
     urdf: Path
     tools: tuple
     object: Target
@@ -30,21 +27,14 @@ class Coordinated3DParameters:
     F_I_0: tuple            # commanded internal wrench at the start
     condition_max: float
 
-    @property
-    def z0(self):
-        """Initial integral state: K_i z(0) + F_I^d = F_I(0)."""
-        return (np.array(self.F_I_0) - np.array(self.F_I_d)) / self.gains.ki
-
     @classmethod
     def from_signals(cls, p, resources=None):
         """Read and validate from a name -> value mapping; relative URDF paths from `resources`."""
         urdf = resolve_urdf(p["robot.urdf"], resources or PACKAGE_ROOT)
-        gains = Gains(*(positive_parameter(p, f"gain.{k}") for k in ("kp", "kv", "ki")))
-        limit = positive_parameter(p, "condition.max")
-        if limit <= 1.0:
-            raise ConfigurationError(f"condition.max must be > 1, got {limit!r}")
+        gains, limit = law_settings(p)
         return cls(urdf, (str(p["robot.tool1"]), str(p["robot.tool2"])), target(p), _scales(p), gains,
-                   _wrenches(p, "internal.desired"), _wrenches(p, "internal.initial"), limit)
+                   wrench_parameters(p, "internal.desired", WRENCH_3D), wrench_parameters(p, "internal.initial", WRENCH_3D),
+                   limit)
 
 
 def _scales(p):
@@ -52,6 +42,3 @@ def _scales(p):
     return (base,) + tuple(tuple(positive_parameter(p, f"mass_scale.arm{a}.link{k}") for k in range(1, MAX_JOINTS_3D + 1))
                            for a in ARMS)
 
-
-def _wrenches(p, prefix):
-    return tuple(finite_parameter(p, f"{prefix}{a}.{c}") for a in ARMS for c in WRENCH_3D)

@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from components.control.trajectory import START_TIME, cosine_motion
+from components.control.trajectory import ObjectTrajectoryModel, cosine_motion
 from components.dynamics.parameters import finite_parameter
 from components.errors import ConfigurationError
 from components.interfaces import desired_motion_3d
@@ -69,26 +69,7 @@ class Trajectory3D:
         return p, np.array([q.w, q.x, q.y, q.z]), v, rate * self.axis, a, acceleration * self.axis
 
 
-class ObjectTrajectory3DModel:
+class ObjectTrajectory3DModel(ObjectTrajectoryModel):
     """Block of the desired 3D object motion; its only state is the current time."""
-
-    def __init__(self, trajectory, start_time=0.0):
-        self.trajectory = trajectory
-        self.t = float(start_time)
-
-    @classmethod
-    def from_parameters(cls, signals):
-        return cls(Trajectory3D.from_signals(signals), signals.get(START_TIME, 0.0))
-
-    def outputs(self, signals=None):
-        return dict(zip(OUTPUTS, np.concatenate(self.trajectory.at(self.t)).tolist()))
-
-    def step(self, signals, t, dt):
-        self.t = t + dt
-        return self.outputs(signals)
-
-    def get_state(self):
-        return {"t": self.t}
-
-    def set_state(self, state):
-        self.t = float(state["t"])
+    TRAJECTORY = Trajectory3D
+    OUTPUTS = OUTPUTS
