@@ -44,67 +44,70 @@ XD = tuple(p.name for p in coordinated_inputs() if p.name.startswith("xd."))
 TAU = tuple(f"arm{a}.tau{k}" for a in (1, 2) for k in range(1, 7))
 
 
-def build(folder):
-    """The three FMUs from this tree, and tracking.toml beside them; returns the toml's path."""
-    subprocess.run([sys.executable, str(ROOT / "build.py"), "--dest", str(folder), *NAMES], check=True,
+def build(folder, names=NAMES, system="tracking"):
+    """The FMI 2 builds of `names` from this tree, and system/systems/SYSTEM.toml beside them; the toml's path."""
+    subprocess.run([sys.executable, str(ROOT / "build.py"), "--dest", str(folder), "--fmi", "2", *names], check=True,
                    capture_output=True)
-    return Path(shutil.copy(ROOT / "system" / "systems" / "tracking.toml", folder))
+    return Path(shutil.copy(ROOT / "system" / "systems" / f"{system}.toml", folder))
 
 
 def cosimulation(toml, stop, step):
-    description = read_toml(toml)
     started = time.perf_counter()
-    result = run(description, stop_time=stop, step=step)
+    result = run(read_toml(toml), stop_time=stop, step=step)
     return time.perf_counter() - started, result.summary
 
 
 class Timed:
-    """One raw fmpy slave and the time spent inside its calls."""
+    """One raw fmpy slave and the time spent inside its calls, per step."""
 
     def __init__(self, session, path, name):
         self.slave, self.log = session.instantiate(path, name)
         self.refs = {v.name: v.valueReference for v in session.unpack(path).modelDescription.modelVariables}
-        self.seconds = 0.0
+        self.seconds = []
+        self._step = 0.0
 
     def call(self, function, *args):
         started = time.perf_counter()
         value = function(*args)
-        self.seconds += time.perf_counter() - started
+        self._step += time.perf_counter() - started
         return value
 
+    def close_step(self):
+        self.seconds.append(self._step)
+        self._step = 0.0
 
-def per_fmu(folder, stop, step):
-    """Seconds per step inside each FMU, in the master's order (plant, trajectory, controller; doSteps).
 
-    The `Session` instantiates: it compensates pythonfmu 0.7.0's entry-module refcount bug on every
-    instantiation after the first, as the master does.
+def per_fmu(folder, stop, step, names=NAMES, signals=(MEASURED, XD, TAU), clock=None):
+    """{name: [seconds of each step inside its FMI calls]}, in the master's order: plant, trajectory, controller.
+
+    `names`: the plant, trajectory and controller FMUs in `folder`; `signals`: the measured, desired and torque
+    variables they exchange. `clock` (an `AbaClock`) is sampled every 20 steps.
     """
+    measured, desired, torques = signals
     session = Session()
-    fmus = {n: Timed(session, folder / f"{n}.fmu", n) for n in NAMES}
-    plant, trajectory, ctrl = (fmus[n] for n in NAMES)
+    fmus = {n: Timed(session, folder / f"{n}.fmu", n) for n in names}
+    plant, trajectory, ctrl = (fmus[n] for n in names)
     for f in fmus.values():
         f.slave.setupExperiment(startTime=0.0)
         f.slave.enterInitializationMode()
         f.slave.exitInitializationMode()
-    refs = {name: [f.refs[n] for n in names] for name, f, names in
-            (("p_meas", plant, MEASURED), ("c_meas", ctrl, MEASURED), ("t_xd", trajectory, XD), ("c_xd", ctrl, XD),
-             ("c_tau", ctrl, TAU), ("p_tau", plant, TAU))}
-    n = int(round(stop / step))
-    for f in fmus.values():
-        f.seconds = 0.0
-    for k in range(n):
-        t = k * step
-        measured = plant.call(plant.slave.getReal, refs["p_meas"])
-        ctrl.call(ctrl.slave.setReal, refs["c_meas"], measured)
+    refs = {name: [f.refs[n] for n in variables] for name, f, variables in
+            (("p_meas", plant, measured), ("c_meas", ctrl, measured), ("t_xd", trajectory, desired),
+             ("c_xd", ctrl, desired), ("c_tau", ctrl, torques), ("p_tau", plant, torques))}
+    for k in range(int(round(stop / step))):
+        if clock is not None and k % 20 == 0:
+            clock.sample()
+        values = plant.call(plant.slave.getReal, refs["p_meas"])
+        ctrl.call(ctrl.slave.setReal, refs["c_meas"], values)
         ctrl.call(ctrl.slave.setReal, refs["c_xd"], trajectory.call(trajectory.slave.getReal, refs["t_xd"]))
         plant.call(plant.slave.setReal, refs["p_tau"], ctrl.call(ctrl.slave.getReal, refs["c_tau"]))
         for f in (plant, trajectory, ctrl):
-            f.call(f.slave.doStep, t, step)
-    costs = {name: f.seconds / n for name, f in fmus.items()}
+            f.call(f.slave.doStep, k * step, step)
+            f.close_step()
     for f in fmus.values():
         f.slave.terminate()
         session.release(f.slave)
-    return costs
+    return {name: f.seconds for name, f in fmus.items()}
 
 
 def monolithic(stop, step):
@@ -141,7 +144,8 @@ def main(argv=None):
     folder = Path(tempfile.mkdtemp(prefix="bench_tracking_"))
     toml = build(folder)
     steps = int(round(args.stop_time / args.step))
-    runs = [per_fmu(folder, args.stop_time, args.step) for _ in range(args.repeat)]
+    runs = [{name: float(np.mean(seconds)) for name, seconds in per_fmu(folder, args.stop_time, args.step).items()}
+            for _ in range(args.repeat)]
     costs = {name: min(r[name] for r in runs) for name in NAMES}
     cosims, monos = [], []
     for _ in range(args.repeat):   # interleaved, so that a change of machine load hits both alike

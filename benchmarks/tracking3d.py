@@ -15,7 +15,6 @@ is shared: absolute times drift, ratios hold).
 """
 import argparse
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -27,6 +26,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from plant3d import AbaClock  # noqa: E402  (benchmarks/plant3d.py)
+from tracking import build, cosimulation, per_fmu  # noqa: E402  (benchmarks/tracking.py)
 
 from components.control3d.coordinated import STATE, WRENCHES, CoordinatedControl3D, law_terms  # noqa: E402
 from components.control3d.trajectory import ObjectTrajectory3DModel  # noqa: E402
@@ -34,75 +34,11 @@ from components.interfaces import (coordinated3d_inputs, coordinated3d_parameter
                                    plant3d_inputs, trajectory3d_parameters)
 from components.spatial.parameters import default_signals  # noqa: E402
 from components.spatial.plant import DualArmPlant3DModel  # noqa: E402
-from system.execution import run  # noqa: E402
-from system.runtime import Session  # noqa: E402
-from system.toml_format import read_toml  # noqa: E402
 
 NAMES = ("DualArmPlant3D", "ObjectTrajectory3D", "CoordinatedController3D")
 MEASURED = STATE + WRENCHES
 XD = tuple(p.name for p in desired_motion_3d())
 TAU = tuple(f"arm{a}.tau{k}" for a in (1, 2) for k in range(1, 8))
-
-
-def build(folder):
-    """The three FMUs from this tree, and tracking3d.toml beside them; returns the toml's path."""
-    subprocess.run([sys.executable, str(ROOT / "build.py"), "--dest", str(folder), "--fmi", "2", *NAMES], check=True,
-                   capture_output=True)
-    return Path(shutil.copy(ROOT / "system" / "systems" / "tracking3d.toml", folder))
-
-
-def cosimulation(toml, stop, step):
-    started = time.perf_counter()
-    result = run(read_toml(toml), stop_time=stop, step=step)
-    return time.perf_counter() - started, result.summary
-
-
-class Timed:
-    """One raw fmpy slave and the time spent inside its calls, per step."""
-
-    def __init__(self, session, path, name):
-        self.slave, self.log = session.instantiate(path, name)
-        self.refs = {v.name: v.valueReference for v in session.unpack(path).modelDescription.modelVariables}
-        self.seconds = []
-        self._step = 0.0
-
-    def call(self, function, *args):
-        started = time.perf_counter()
-        value = function(*args)
-        self._step += time.perf_counter() - started
-        return value
-
-    def close_step(self):
-        self.seconds.append(self._step)
-        self._step = 0.0
-
-
-def per_fmu(folder, stop, step, clock):
-    """Seconds per step inside each FMU's calls (medians), in the master's order: plant, trajectory, controller."""
-    session = Session()
-    fmus = {n: Timed(session, folder / f"{n}.fmu", n) for n in NAMES}
-    plant, trajectory, ctrl = (fmus[n] for n in NAMES)
-    for f in fmus.values():
-        f.slave.setupExperiment(startTime=0.0)
-        f.slave.enterInitializationMode()
-        f.slave.exitInitializationMode()
-    refs = {name: [f.refs[n] for n in names] for name, f, names in
-            (("p_meas", plant, MEASURED), ("c_meas", ctrl, MEASURED), ("t_xd", trajectory, XD), ("c_xd", ctrl, XD),
-             ("c_tau", ctrl, TAU), ("p_tau", plant, TAU))}
-    for k in range(int(round(stop / step))):
-        if k % 20 == 0:
-            clock.sample()
-        measured = plant.call(plant.slave.getReal, refs["p_meas"])
-        ctrl.call(ctrl.slave.setReal, refs["c_meas"], measured)
-        ctrl.call(ctrl.slave.setReal, refs["c_xd"], trajectory.call(trajectory.slave.getReal, refs["t_xd"]))
-        plant.call(plant.slave.setReal, refs["p_tau"], ctrl.call(ctrl.slave.getReal, refs["c_tau"]))
-        for f in (plant, trajectory, ctrl):
-            f.call(f.slave.doStep, k * step, step)
-            f.close_step()
-    for f in fmus.values():
-        f.slave.terminate()
-        session.release(f.slave)
-    return {name: float(np.median(f.seconds)) for name, f in fmus.items()}
 
 
 def monolithic(stop, step, clock):
@@ -158,10 +94,11 @@ def main(argv=None):
     folder = Path(tempfile.mkdtemp(prefix="bench_tracking3d_"))
     clock = AbaClock(DualArmPlant3DModel.from_parameters(default_signals() | {p.name: p.start for p in plant3d_inputs()}))
     try:
-        toml = build(folder)
+        toml = build(folder, NAMES, "tracking3d")
         cosims, monos, per_step = [], [], []
         for _ in range(args.repeat):   # interleaved, so that a change of machine load hits all alike
-            per_step.append(per_fmu(folder, args.stop_time, args.step, clock))
+            per_step.append({name: float(np.median(seconds)) for name, seconds in
+                             per_fmu(folder, args.stop_time, args.step, NAMES, (MEASURED, XD, TAU), clock).items()})
             cosims.append(cosimulation(toml, args.stop_time, args.step))
             clock.sample()
             monos.append(monolithic(args.stop_time, args.step, clock))
