@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from system.scenarios import tracking3d as scenario
-from system.scenarios.tracking import _pyplot, _save
+from system.scenarios.tracking import _pyplot, _save, internal_force_figure
 
 ROBOTS = Path(__file__).resolve().parents[2] / "components" / "spatial" / "robots"
 # Outline boxes (base body, default object: extents in their own frames, m) of the robots shipped with the project.
@@ -90,23 +90,9 @@ def base(data, path, values):
 
 def internal_force(data, path):
     """Internal part of the 12 measured wrench components (eq. 14) and |F_I(0)| exp(-Ki t) (eq. 23)."""
-    F_I, F_I0 = scenario.internal_forces(data)
-    t = data["time"] - data["time"][0]
-    fig, axes = _pyplot().subplots(2, 1, figsize=(8, 6), sharex=True)
-    for a in ("1", "2"):
-        for c in scenario.WRENCH:
-            axes[0].plot(data["time"], data[f"controller.internal{a}.{c}"], label=f"hand {a} {c}")
-    axes[0].set_ylabel("F_I [N, N m]")
-    axes[0].legend(fontsize="x-small", ncol=4)
-    axes[1].plot(data["time"], F_I, label="|F_I| measured")
-    axes[1].plot(data["time"], F_I0 * np.exp(-scenario.KI * t), "k--", label="|F_I(0)| exp(-Ki t)")
-    axes[1].set_ylabel("|F_I| [N]")
-    axes[1].set_xlabel("time [s]")
-    axes[1].legend(fontsize="small")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-    fig.suptitle("Internal wrench (null space of the grasp matrix, 6-dimensional)")
-    _save(fig, path)
+    internal_force_figure(data, *scenario.internal_forces(data), scenario.KI, scenario.WRENCH,
+                          "Internal wrench (null space of the grasp matrix, 6-dimensional)", path,
+                          {"fontsize": "x-small", "ncol": 4})
 
 
 def joints(data, path):

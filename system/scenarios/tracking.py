@@ -191,22 +191,31 @@ def spacecraft(data, path, values):
 
 def internal_force(data, path):
     """Fig. 4: internal part of the measured grip wrenches (eq. 14) and |F_I(0)| exp(-Ki t) (eq. 23)."""
-    F_I, F_I0 = internal_forces(data)
+    internal_force_figure(data, *internal_forces(data), KI, ("fx", "fy", "mz"), "Internal force (Zhao et al. fig. 4)",
+                          path, {"fontsize": "small", "ncol": 2})
+
+
+def internal_force_figure(data, F_I, F_I0, ki, components, title, path, legend):
+    """The recorded internal wrench components of both hands above |F_I| against |F_I(0)| exp(-Ki t) (eq. 23).
+
+    Planar and 3D (`_tracking3d_figures`): `components` of each hand's `controller.internalA.C`, `legend` the
+    keyword arguments of the upper legend.
+    """
     t = data["time"] - data["time"][0]
     fig, axes = _pyplot().subplots(2, 1, figsize=(8, 6), sharex=True)
     for a in ("1", "2"):
-        for c in ("fx", "fy", "mz"):
+        for c in components:
             axes[0].plot(data["time"], data[f"controller.internal{a}.{c}"], label=f"hand {a} {c}")
     axes[0].set_ylabel("F_I [N, N m]")
-    axes[0].legend(fontsize="small", ncol=2)
+    axes[0].legend(**legend)
     axes[1].plot(data["time"], F_I, label="|F_I| measured")
-    axes[1].plot(data["time"], F_I0 * np.exp(-KI * t), "k--", label="|F_I(0)| exp(-Ki t)")
+    axes[1].plot(data["time"], F_I0 * np.exp(-ki * t), "k--", label="|F_I(0)| exp(-Ki t)")
     axes[1].set_ylabel("|F_I| [N]")
     axes[1].legend(fontsize="small")
     axes[1].set_xlabel("time [s]")
     for ax in axes:
         ax.grid(True, alpha=0.3)
-    fig.suptitle("Internal force (Zhao et al. fig. 4)")
+    fig.suptitle(title)
     _save(fig, path)
 
 
