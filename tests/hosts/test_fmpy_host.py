@@ -51,26 +51,26 @@ def fmu_path(built_fmu):
     return get
 
 
+def _grasped_inputs(built_fmu, controller_name, plant_name):
+    """The plant's outputs at its default grasped start that the controller has as inputs (xd.* left out)."""
+    from fmpy import read_model_description
+    from system.harness import FmuHarness
+    controller = read_model_description(str(built_fmu(controller_name)))
+    inputs = [v.name for v in controller.modelVariables if v.causality == "input"]
+    with FmuHarness(built_fmu(plant_name)) as plant:
+        return {name: plant.get(name) for name in inputs if name in plant.variables and not name.startswith("xd.")}
+
+
 @pytest.fixture(scope="module")
 def grasped_state(built_fmu):
     """The plant's outputs at Zhao's grasped start: consistent inputs for the coordinated controller."""
-    from fmpy import read_model_description
-    from system.harness import FmuHarness
-    controller = read_model_description(str(built_fmu("CoordinatedController")))
-    inputs = [v.name for v in controller.modelVariables if v.causality == "input"]
-    with FmuHarness(built_fmu("DualArmPlant")) as plant:
-        return {name: plant.get(name) for name in inputs if name in plant.variables and not name.startswith("xd.")}
+    return _grasped_inputs(built_fmu, "CoordinatedController", "DualArmPlant")
 
 
 @pytest.fixture(scope="module")
 def grasped_state_3d(built_fmu):
     """The 3D plant's outputs at its default grasped start: consistent inputs for the 3D coordinated controller."""
-    from fmpy import read_model_description
-    from system.harness import FmuHarness
-    controller = read_model_description(str(built_fmu("CoordinatedController3D")))
-    inputs = [v.name for v in controller.modelVariables if v.causality == "input"]
-    with FmuHarness(built_fmu("DualArmPlant3D")) as plant:
-        return {name: plant.get(name) for name in inputs if name in plant.variables and not name.startswith("xd.")}
+    return _grasped_inputs(built_fmu, "CoordinatedController3D", "DualArmPlant3D")
 
 
 @pytest.fixture(scope="module")
