@@ -121,18 +121,6 @@ def loops_with_tears(description, models, initial=False, candidates=None):
     return found
 
 
-def algebraic_loops(description, models):
-    """One text per algebraic loop (step and initialization mode), naming its instances and variables."""
-    texts, seen = [], set()
-    for initial in (False, True):
-        for loop in _loops(variable_graph(description, models, initial)):
-            if frozenset(loop["variables"]) not in seen:
-                seen.add(frozenset(loop["variables"]))
-                texts.append(("in initialization mode, " if initial else "")
-                             + f"instances {', '.join(sorted(loop['members']))} through {loop['text']}")
-    return texts
-
-
 def _loops(edges):
     """The cyclic strongly connected components of a variable graph: text (one cycle), variables, members."""
     nodes = sorted(set(edges) | {n for targets in edges.values() for n in targets})

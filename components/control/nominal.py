@@ -52,14 +52,6 @@ class RigidBodyTerms(NamedTuple):
     v: np.ndarray
 
 
-def momentum_about_origin(rows, point):
-    """(px, py, L_O) rows from (px, py, L about `point`) rows of a floating body's subtree: L_O = L_p + p x (px, py).
-
-    rows : (3, k) generalized momenta (or their rates) conjugate to a PX -> PY -> RZ chain; point : (x, y) of its axis.
-    """
-    return moment_transfer(point) @ rows
-
-
 def moment_transfer(point):
     """The (3, 3) map of (px, py, L_p) to (px, py, L_O), L_O = L_p + x py - y px, for `point` = (x, y) in I."""
     x, y = float(point[0]), float(point[1])

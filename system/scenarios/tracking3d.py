@@ -30,7 +30,6 @@ import numpy as np
 from system.scenarios.tracking import KI, KP, KV, analytic_error
 
 AXES = ("x", "y", "z")
-POSE = ("x", "y", "z", "qw", "qx", "qy", "qz")
 WRENCH = ("fx", "fy", "fz", "mx", "my", "mz")
 # The controller's model mismatch of --case heavy / light: every URDF body and the object, 10 % off.
 _SCALES = ["base"] + [f"arm{a}.link{k}" for a in (1, 2) for k in range(1, 8)]
